@@ -1,0 +1,132 @@
+#include "neighbour_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace compacta {
+
+namespace {
+
+int clamp_cell(double coordinate, double origin, double width, int count) {
+  const int c = static_cast<int>(std::floor((coordinate - origin) / width));
+  return std::clamp(c, 0, count - 1);
+}
+
+void add_wall_pairs(const Bodies& bodies, double alert, std::vector<CandidatePair>& out) {
+  for (std::uint32_t w = 0; w < bodies.size(); ++w) {
+    if (bodies.is_disk(w)) continue;
+    const Vec2 p = bodies.pose[w].x;
+    const Vec2 n = bodies.info[w].normal;
+    for (const auto d : bodies.disks) {
+      const double gap = dot(bodies.pose[d].x - p, n) - bodies.mass[d].radius;
+      if (gap < alert) out.push_back({w, d, 0.0});
+    }
+  }
+}
+
+}  // namespace
+
+void NeighbourSearch::find(const Bodies& bodies, const NeighbourSearchSettings& s,
+                           std::vector<CandidatePair>& out) {
+  out.clear();
+  const auto& disks = bodies.disks;
+  const auto n = static_cast<std::uint32_t>(disks.size());
+  if (n > 0) {
+    double r_max = 0.0;
+    Vec2 lo = bodies.pose[disks[0]].x;
+    Vec2 hi = lo;
+    for (const auto d : disks) {
+      const Vec2 x = bodies.pose[d].x;
+      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y)};
+      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y)};
+      r_max = std::max(r_max, bodies.mass[d].radius);
+    }
+    const double reach = 2.0 * r_max + s.alert;  // largest centre distance of a candidate pair
+    if (s.periodic_x && s.period_x < 2.0 * reach) {
+      throw std::runtime_error("periodic box too narrow: L_x must exceed 2 (2 r_max + alert)");
+    }
+    // Cells at least `reach` wide, and not many more cells than disks (sparse gases).
+    double width = reach;
+    const double span_x = s.periodic_x ? s.period_x : hi.x - lo.x + reach;
+    const double span_y = hi.y - lo.y + reach;
+    const double max_cells = 4.0 * n + 64.0;
+    if ((span_x / width) * (span_y / width) > max_cells) {
+      width = std::sqrt(span_x * span_y / max_cells);
+    }
+    const int nx = std::max(1, static_cast<int>(std::floor(span_x / width)));
+    const int ny = std::max(1, static_cast<int>(std::floor(span_y / width)));
+    const double wx = span_x / nx;
+    const double wy = span_y / ny;
+    const double ox = s.periodic_x ? 0.0 : lo.x;
+
+    // Counting sort of the disks by cell.
+    const auto cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    cell_start_.assign(cells + 1, 0);
+    cell_of_.resize(n);
+    sorted_.resize(n);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const Vec2 x = bodies.pose[disks[k]].x;
+      const int cx = clamp_cell(x.x, ox, wx, nx);
+      const int cy = clamp_cell(x.y, lo.y, wy, ny);
+      cell_of_[k] = static_cast<std::uint32_t>(cy * nx + cx);
+      ++cell_start_[cell_of_[k] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    {
+      std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+      for (std::uint32_t k = 0; k < n; ++k) sorted_[fill[cell_of_[k]]++] = k;
+    }
+
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::uint32_t i = disks[k];
+      const Vec2 xi = bodies.pose[i].x;
+      const double ri = bodies.mass[i].radius;
+      const int cx = static_cast<int>(cell_of_[k] % static_cast<std::uint32_t>(nx));
+      const int cy = static_cast<int>(cell_of_[k] / static_cast<std::uint32_t>(nx));
+      // Neighbouring cell columns, each once even when the periodic grid has fewer than 3.
+      int columns[3];
+      int ncol = 0;
+      for (int dx = -1; dx <= 1; ++dx) {
+        int c = cx + dx;
+        if (s.periodic_x) {
+          c = (c + nx) % nx;
+        } else if (c < 0 || c >= nx) {
+          continue;
+        }
+        if (std::find(columns, columns + ncol, c) == columns + ncol) columns[ncol++] = c;
+      }
+      const auto first = out.size();
+      for (int cyy = std::max(0, cy - 1); cyy <= std::min(ny - 1, cy + 1); ++cyy) {
+        for (int col = 0; col < ncol; ++col) {
+          const auto cell = static_cast<std::size_t>(cyy * nx + columns[col]);
+          for (auto e = cell_start_[cell]; e < cell_start_[cell + 1]; ++e) {
+            const std::uint32_t j = disks[sorted_[e]];
+            if (j <= i) continue;
+            const Vec2 xj = bodies.pose[j].x;
+            double shift = 0.0;
+            double dx = xj.x - xi.x;
+            if (s.periodic_x) {
+              shift = -s.period_x * std::round(dx / s.period_x);
+              dx += shift;
+            }
+            const double dy = xj.y - xi.y;
+            const double limit = ri + bodies.mass[j].radius + s.alert;
+            if (dx * dx + dy * dy < limit * limit) out.push_back({i, j, shift});
+          }
+        }
+      }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
+                [](const CandidatePair& a, const CandidatePair& b) { return a.j < b.j; });
+    }
+  }
+  // Disk pairs are sorted by (i, j) already, and so are the wall pairs appended after them.
+  const auto disk_pairs = static_cast<std::ptrdiff_t>(out.size());
+  add_wall_pairs(bodies, s.alert, out);
+  std::inplace_merge(out.begin(), out.begin() + disk_pairs, out.end(),
+                     [](const CandidatePair& a, const CandidatePair& b) {
+                       return a.i != b.i ? a.i < b.i : a.j < b.j;
+                     });
+}
+
+}  // namespace compacta

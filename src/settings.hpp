@@ -1,0 +1,64 @@
+// Settings of the engine: plain structs, every field with its unit and default.
+// Units (PHYSICS.md §1): lengths in particle radii r, masses via density ρ, forces in F_c.
+// The default unit system is r = 1, ρ = 1, F_c = 1; nothing in the engine assumes it.
+#pragma once
+
+#include <cstdint>
+
+#include "vec2.hpp"
+
+namespace compacta {
+
+// Contact law parameters of one pair of surfaces (PHYSICS.md §4).
+struct Material {
+  double friction = 0.0;          // μ, Coulomb friction coefficient [1]
+  double rolling_friction = 0.0;  // μ_r, rolling friction coefficient [1]; threshold μ_r r̄ R̂_n
+  double torsion_friction = 0.0;  // μ_o, torsion friction coefficient [1] (3D only)
+  double cohesion_force = 0.0;    // F_c, tensile strength of a neck [force]; 0 = no cohesion
+  double cohesion_range = 1e-3;   // d_c, gap at which a neck breaks [length]
+};
+
+// When a pair acquires the neck that carries F_c (PHYSICS.md §4, [choice]).
+enum class NeckFormation : std::uint8_t {
+  // A neck forms when the pair touches: at the end of a step whose solution holds the pair
+  // closed under compression (R̂_n > 0), or explicitly with World::form_necks. It breaks once
+  // the gap reaches d_c. An approaching pair feels no attraction before it touches (paper Sec. 1:
+  // necks "form instantaneously ... when two particles come into contact").
+  on_contact,
+  // Every pair whose gap at the start of the step is below d_c carries F_c, touching or not.
+  within_range,
+};
+
+// Order in which the Gauss–Seidel sweep visits the contacts (PHYSICS.md §5).
+enum class SweepOrder : std::uint8_t {
+  random_each_sweep,  // a fresh seeded permutation every sweep (the default of §5)
+  random_each_step,   // one seeded permutation per step
+  fixed,              // contact list order (sorted by body ids)
+};
+
+struct SolverSettings {
+  double tolerance = 1e-6;  // ε: stop when Σ|ΔR|/Σ|R| over a sweep is below it [1]
+  int max_sweeps = 2000;    // cap on sweeps per step; a step that hits it is counted [1]
+  int min_sweeps = 1;       // sweeps done before the stopping rule is tested [1]
+  bool warm_start = true;   // start from the previous step's impulses of persisting pairs
+  SweepOrder order = SweepOrder::random_each_sweep;
+  std::uint64_t seed = 1;  // seed of the sweep permutations
+};
+
+struct WorldSettings {
+  double time_step = 1e-3;  // Δt [time]
+  Vec2 gravity{};           // g [length/time²]; none by default (PHYSICS.md §1)
+  // Periodic boundary in x: positions are wrapped into [0, period_x) and pairs interact through
+  // the seam with the minimum image. period_x must exceed twice the largest pair reach.
+  bool periodic_x = false;
+  double period_x = 0.0;  // L_x [length]
+  // Particle–particle contact law. Walls carry their own Material.
+  Material particle_material{};
+  NeckFormation neck_formation = NeckFormation::on_contact;
+  // Pairs closer than this gap enter the contact problem [length]. The engine widens it every
+  // step to cover twice the largest predicted relative displacement, so no impact is missed.
+  double alert_distance = 0.1;
+  SolverSettings solver{};
+};
+
+}  // namespace compacta

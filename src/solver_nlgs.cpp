@@ -1,0 +1,95 @@
+#include "solver_nlgs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace compacta {
+
+namespace {
+
+struct SweepSums {
+  double change = 0.0;  // Σ|ΔR| Δt
+  double total = 0.0;   // Σ|R| Δt
+  bool state_changed = false;
+};
+
+// One Gauss–Seidel update of contact c (contact_law.hpp).
+inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
+                           std::span<const BodyMass> mass, SweepSums& sums) {
+  BodyVelocity& bi = vel[c.i];
+  BodyVelocity& bj = vel[c.j];
+  const BodyMass& mi = mass[c.i];
+  const BodyMass& mj = mass[c.j];
+  const Vec2 n = c.n;
+  const Vec2 t = perp(n);
+
+  // Contact velocities now, and without this contact's own impulse (u_free).
+  const Vec2 dv = bj.v - bi.v;
+  const double un = dot(dv, n);
+  const double ut = dot(dv, t) - c.rj * bj.w - c.ri * bi.w;
+  const double ur = bj.w - bi.w;
+  const double free_n = un - c.w_nn * c.pn;
+  const double free_t = ut - (c.w_tt * c.pt + c.w_tr * c.pr);
+  const double free_r = ur - (c.w_tr * c.pt + c.w_rr * c.pr);
+
+  // Shifted Signorini: the clamp at −F_c Δt is the cohesive bound.
+  const double pn_closed = (c.un_target - free_n) / c.w_nn;
+  const double pn = std::max(pn_closed, -c.cohesion_impulse);
+  const double phat = pn + c.cohesion_impulse;
+  std::uint8_t state = pn_closed > -c.cohesion_impulse ? kClosed : kOpen;
+
+  TangentialSolution tr;
+  if (phat > 0.0) {
+    tr = solve_tangential(c.w_tt, c.w_tr, c.w_rr, free_t, free_r, c.mu * phat, c.roll_arm * phat);
+    if (state & kClosed) state = static_cast<std::uint8_t>(state | tr.state);
+  }
+
+  const double dn = pn - c.pn;
+  const double dt = tr.t - c.pt;
+  const double dr = tr.r - c.pr;
+  const Vec2 dp = dn * n + dt * t;
+  bj.v += hadamard(mj.inv_mass, dp);
+  bj.w += mj.inv_inertia * (dr - c.rj * dt);
+  bi.v -= hadamard(mi.inv_mass, dp);
+  bi.w -= mi.inv_inertia * (dr + c.ri * dt);
+
+  const double torque_scale = 1.0 / c.rj;
+  sums.change += std::abs(dn) + std::abs(dt) + std::abs(dr) * torque_scale;
+  sums.total += std::abs(pn) + std::abs(tr.t) + std::abs(tr.r) * torque_scale;
+  sums.state_changed |= state != c.state;
+  c.pn = pn;
+  c.pt = tr.t;
+  c.pr = tr.r;
+  c.state = state;
+}
+
+}  // namespace
+
+SolveStats solve_nlgs(SolverContext& ctx) {
+  SolveStats stats;
+  const auto m = static_cast<std::uint32_t>(ctx.rows.size());
+  if (m == 0) return stats;
+  auto& order = ctx.order;
+  order.resize(m);
+  std::iota(order.begin(), order.end(), 0u);
+  const SolverSettings& s = ctx.settings;
+  if (s.order == SweepOrder::random_each_step) ctx.rng.shuffle(std::span(order));
+  stats.converged = false;
+  while (stats.sweeps < s.max_sweeps) {
+    if (s.order == SweepOrder::random_each_sweep) ctx.rng.shuffle(std::span(order));
+    SweepSums sums;
+    for (const auto k : order) update_contact(ctx.rows[k], ctx.velocity, ctx.mass, sums);
+    ++stats.sweeps;
+    stats.residual = sums.total > 0.0 ? sums.change / sums.total : 0.0;
+    const bool small =
+        sums.total > 0.0 ? sums.change <= s.tolerance * sums.total : sums.change == 0.0;
+    if (stats.sweeps >= s.min_sweeps && small && !sums.state_changed) {
+      stats.converged = true;
+      break;
+    }
+  }
+  return stats;
+}
+
+}  // namespace compacta

@@ -1,0 +1,51 @@
+// The time step, one named call per stage (PHYSICS.md §2–5).
+#include <algorithm>
+
+#include "integrate.hpp"
+#include "world.hpp"
+
+namespace compacta {
+
+StepStats World::step() {
+  StepStats s;
+  // 1. Free velocities: v_free = v + Δt M⁻¹ F_ext.
+  integrate_external_forces(bodies_, settings_);
+  // 2. Candidate pairs within the alert distance, which covers the largest relative
+  //    displacement in one step.
+  s.alert = alert_distance();
+  find_contacts(s.alert);
+  // 3. Persistent contacts: frames frozen at the start of the step, gaps, necks, Delassus blocks.
+  const NeckEvents broken = contacts_.update(candidates_, bodies_, settings_);
+  // 4. Warm start: the previous step's impulses of persisting pairs.
+  warm_start();
+  // 5. Nonlinear Gauss–Seidel on the predicted-gap contact law.
+  const SolveStats solve = solve_contacts();
+  // 6. Positions with the end-of-step velocities.
+  integrate_positions(bodies_, settings_);
+  // 7. Forces for output and the next warm start; necks of pairs that touched.
+  store_forces();
+  std::uint64_t formed = broken.formed;
+  if (settings_.neck_formation == NeckFormation::on_contact) {
+    formed += contacts_.form_necks_on_contact(bodies_, settings_);
+  }
+
+  time_ += settings_.time_step;
+  s.sweeps = solve.sweeps;
+  s.residual = solve.residual;
+  s.converged = solve.converged;
+  s.contacts = static_cast<std::uint32_t>(contacts_.size());
+  for (const auto& r : contacts_.rows()) s.closed += (r.state & kClosed) ? 1u : 0u;
+  s.necks_formed = formed;
+  s.necks_broken = broken.broken;
+  ++run_.steps;
+  run_.steps_at_cap += solve.converged ? 0 : 1;
+  run_.sweeps += static_cast<std::uint64_t>(solve.sweeps);
+  run_.max_sweeps_in_a_step = std::max(run_.max_sweeps_in_a_step, solve.sweeps);
+  run_.max_residual = std::max(run_.max_residual, solve.residual);
+  run_.necks_formed += formed;
+  run_.necks_broken += broken.broken;
+  last_ = s;
+  return s;
+}
+
+}  // namespace compacta

@@ -1,0 +1,186 @@
+#include "world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "integrate.hpp"
+
+namespace compacta {
+
+namespace {
+
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+void validate(const Material& m) {
+  require(m.friction >= 0 && m.rolling_friction >= 0 && m.torsion_friction >= 0,
+          "friction coefficients must be >= 0");
+  require(m.cohesion_force >= 0, "cohesion force F_c must be >= 0");
+  require(m.cohesion_range > 0, "cohesion range d_c must be > 0");
+}
+
+}  // namespace
+
+World::World(const WorldSettings& settings) : settings_(settings), rng_(settings.solver.seed) {
+  require(settings.time_step > 0, "time step must be > 0");
+  require(!settings.periodic_x || settings.period_x > 0, "periodic L_x must be > 0");
+  require(settings.alert_distance >= 0, "alert distance must be >= 0");
+  require(settings.solver.tolerance > 0, "solver tolerance must be > 0");
+  require(settings.solver.max_sweeps >= 1, "max_sweeps must be >= 1");
+  validate(settings.particle_material);
+}
+
+BodyId World::add_disk(const DiskDef& d) {
+  require(d.radius > 0 && d.density > 0, "disk radius and density must be > 0");
+  const double m = d.density * std::numbers::pi * d.radius * d.radius;
+  const double inertia = 0.5 * m * d.radius * d.radius;
+  BodyInfo info;
+  info.kind = BodyKind::disk;
+  info.mass = m;
+  info.inertia = inertia;
+  Vec2 x = d.position;
+  if (settings_.periodic_x) x.x -= settings_.period_x * std::floor(x.x / settings_.period_x);
+  return {bodies_.add({d.velocity, d.angular_velocity},
+                      {{1.0 / m, 1.0 / m}, 1.0 / inertia, d.radius}, {x, d.angle}, info)};
+}
+
+BodyId World::add_wall(const WallDef& d) {
+  const double len = length(d.normal);
+  require(len > 0, "wall normal must be non-zero");
+  validate(d.material);
+  BodyInfo info;
+  info.kind = BodyKind::wall;
+  info.normal = d.normal * (1.0 / len);
+  require(!settings_.periodic_x || info.normal.x == 0.0,
+          "with a periodic x boundary walls must be horizontal");
+  info.material = d.material;
+  info.feels_gravity = false;
+  return {bodies_.add({}, {}, {d.point, 0.0}, info)};
+}
+
+BodyId World::add_piston(const PistonDef& d) {
+  require(d.mass > 0, "piston mass must be > 0");
+  validate(d.material);
+  BodyInfo info;
+  info.kind = BodyKind::piston;
+  info.mass = d.mass;
+  info.normal = {0.0, -1.0};
+  info.material = d.material;
+  info.feels_gravity = d.feels_gravity;
+  const auto index = bodies_.add({}, {}, {{0.0, d.y}, 0.0}, info);
+  const BodyId id{index};
+  if (d.drive == PistonDrive::force) {
+    set_piston_force(id, d.force);
+  } else {
+    set_piston_velocity(id, d.velocity);
+  }
+  return id;
+}
+
+void World::set_external_force(BodyId b, Vec2 force, double torque) {
+  bodies_.info[b.index].force = force;
+  bodies_.info[b.index].torque = torque;
+}
+
+void World::set_piston_force(BodyId p, double force) {
+  BodyInfo& info = bodies_.info[p.index];
+  require(info.kind == BodyKind::piston, "not a piston");
+  info.drive = PistonDrive::force;
+  info.force = {0.0, -force};
+  bodies_.mass[p.index].inv_mass = {0.0, 1.0 / info.mass};
+}
+
+void World::set_piston_velocity(BodyId p, double velocity_y) {
+  BodyInfo& info = bodies_.info[p.index];
+  require(info.kind == BodyKind::piston, "not a piston");
+  info.drive = PistonDrive::velocity;
+  info.force = {};
+  info.feels_gravity = false;
+  bodies_.mass[p.index].inv_mass = {};  // infinite mass: contacts cannot change its velocity
+  bodies_.velocity[p.index].v = {0.0, velocity_y};
+}
+
+void World::set_velocity(BodyId b, Vec2 v, double w) {
+  bodies_.velocity[b.index] = {v, w};
+}
+
+double World::alert_distance() const {
+  double d_c = settings_.particle_material.cohesion_range;
+  for (const auto& info : bodies_.info) {
+    if (info.kind != BodyKind::disk) d_c = std::max(d_c, info.material.cohesion_range);
+  }
+  // Two bodies approach each other by at most 2 v_max Δt per step; a factor 2 of margin for
+  // velocities raised by impulses within the step. Necks must stay candidates up to d_c.
+  const double sweep = 4.0 * max_speed(bodies_) * settings_.time_step;
+  return std::max({settings_.alert_distance, 2.0 * d_c, sweep});
+}
+
+void World::find_contacts(double alert) {
+  search_.find(bodies_, {alert, settings_.periodic_x, settings_.period_x}, candidates_);
+}
+
+SolveStats World::solve_contacts() {
+  SolverContext ctx{
+      contacts_.rows(), bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
+  return solve_nlgs(ctx);
+}
+
+void World::warm_start() {
+  contacts_.warm_start(bodies_, settings_.time_step, settings_.solver.warm_start);
+}
+
+void World::store_forces() {
+  contacts_.store_forces(settings_.time_step);
+}
+
+std::uint64_t World::form_necks(double max_gap) {
+  find_contacts(std::max(alert_distance(), max_gap));
+  const NeckEvents e = contacts_.update(candidates_, bodies_, settings_);
+  const std::uint64_t formed = e.formed + contacts_.form_necks_within(max_gap, bodies_, settings_);
+  run_.necks_formed += formed;
+  run_.necks_broken += e.broken;
+  return formed;
+}
+
+std::vector<ContactView> World::contacts() const {
+  std::vector<ContactView> out;
+  out.reserve(contacts_.size());
+  const auto rows = contacts_.rows();
+  const auto info = contacts_.info();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const ContactRow& r = rows[k];
+    const ContactInfo& c = info[k];
+    ContactView v;
+    v.a = {r.i};
+    v.b = {r.j};
+    v.normal = r.n;
+    Vec2 xj = bodies_.pose[r.j].x;
+    xj.x += c.shift_x;
+    v.point = xj - (r.rj + 0.5 * c.gap) * r.n;
+    v.gap = c.gap;
+    v.force_n = c.force_n;
+    v.force_t = c.force_t;
+    v.torque_r = c.torque_r;
+    v.state = r.state;
+    v.neck = c.neck;
+    out.push_back(v);
+  }
+  return out;
+}
+
+Vec2 World::contact_force_on(BodyId b) const {
+  Vec2 f{};
+  const auto rows = contacts_.rows();
+  const auto info = contacts_.info();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const Vec2 fj = info[k].force_n * rows[k].n + info[k].force_t * perp(rows[k].n);
+    if (rows[k].j == b.index) f += fj;
+    if (rows[k].i == b.index) f -= fj;
+  }
+  return f;
+}
+
+}  // namespace compacta

@@ -1,0 +1,114 @@
+// The engine's library API: create bodies, step, read state and contact forces.
+// The scenario, study and benchmark code all use this header and nothing below it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bodies.hpp"
+#include "contact_set.hpp"
+#include "neighbour_search.hpp"
+#include "rng.hpp"
+#include "settings.hpp"
+#include "solver_nlgs.hpp"
+
+namespace compacta {
+
+// Per-step report of the solver (PHYSICS.md §5): nothing is hidden, a capped step says so.
+struct StepStats {
+  int sweeps = 0;
+  double residual = 0.0;
+  bool converged = true;
+  std::uint32_t contacts = 0;  // rows in the contact problem (candidate pairs)
+  std::uint32_t closed = 0;    // of them held closed (h' = 0)
+  std::uint64_t necks_formed = 0;
+  std::uint64_t necks_broken = 0;
+  double alert = 0.0;  // alert distance used [length]
+};
+
+// Totals since the World was made.
+struct RunStats {
+  std::uint64_t steps = 0;
+  std::uint64_t steps_at_cap = 0;  // steps that stopped at max_sweeps
+  std::uint64_t sweeps = 0;
+  int max_sweeps_in_a_step = 0;
+  double max_residual = 0.0;
+  std::uint64_t necks_formed = 0;
+  std::uint64_t necks_broken = 0;
+};
+
+// A contact as the user sees it. Forces are those acting on body b (the opposite acts on a).
+struct ContactView {
+  BodyId a, b;
+  Vec2 normal{};          // from a to b
+  Vec2 point{};           // contact point (midway across the gap), in b's periodic image frame of a
+  double gap = 0;         // h at the start of the last step [length]
+  double force_n = 0.0;   // R_n, compressive > 0 [force]
+  double force_t = 0.0;   // R_t along t = ẑ × n [force]
+  double torque_r = 0.0;  // T_r [force·length]
+  std::uint8_t state = kOpen;  // ContactState bits
+  bool neck = false;
+};
+
+class World {
+ public:
+  explicit World(const WorldSettings& settings = {});
+
+  BodyId add_disk(const DiskDef& def);
+  BodyId add_wall(const WallDef& def);
+  BodyId add_piston(const PistonDef& def);
+
+  // Constant external force and torque on a body, besides gravity.
+  void set_external_force(BodyId b, Vec2 force, double torque = 0.0);
+  // Piston drive: a downward force F (stress control) or a prescribed velocity (strain control).
+  void set_piston_force(BodyId piston, double force);
+  void set_piston_velocity(BodyId piston, double velocity_y);
+
+  // Gives a neck to every cohesive pair whose gap is below max_gap (< d_c): the state of a
+  // deposit whose particles stuck where they touched. Returns the number of necks formed.
+  std::uint64_t form_necks(double max_gap);
+
+  // Advances the system by one time step Δt (step.cpp).
+  StepStats step();
+
+  // State.
+  double time() const { return time_; }
+  const WorldSettings& settings() const { return settings_; }
+  const Bodies& bodies() const { return bodies_; }
+  std::uint32_t body_count() const { return bodies_.size(); }
+  Vec2 position(BodyId b) const { return bodies_.pose[b.index].x; }
+  double angle(BodyId b) const { return bodies_.pose[b.index].angle; }
+  Vec2 velocity(BodyId b) const { return bodies_.velocity[b.index].v; }
+  double angular_velocity(BodyId b) const { return bodies_.velocity[b.index].w; }
+  double mass(BodyId b) const { return bodies_.info[b.index].mass; }
+  double inertia(BodyId b) const { return bodies_.info[b.index].inertia; }
+  double radius(BodyId b) const { return bodies_.mass[b.index].radius; }
+  void set_velocity(BodyId b, Vec2 v, double w);
+
+  // Contacts of the last step.
+  std::vector<ContactView> contacts() const;
+  // Sum of the contact forces of the last step on body b [force].
+  Vec2 contact_force_on(BodyId b) const;
+  const RunStats& run_stats() const { return run_; }
+  const StepStats& last_step() const { return last_; }
+
+ private:
+  double alert_distance() const;
+  void find_contacts(double alert);
+  SolveStats solve_contacts();
+  void warm_start();
+  void store_forces();
+
+  WorldSettings settings_;
+  Bodies bodies_;
+  NeighbourSearch search_;
+  std::vector<CandidatePair> candidates_;
+  ContactSet contacts_;
+  Rng rng_;
+  std::vector<std::uint32_t> order_;
+  double time_ = 0.0;
+  StepStats last_;
+  RunStats run_;
+};
+
+}  // namespace compacta

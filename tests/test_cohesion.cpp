@@ -1,0 +1,2 @@
+// Placeholder: filled by the cohesion test family.
+#include <gtest/gtest.h>

@@ -1,0 +1,2 @@
+// Placeholder: filled by the determinism test family.
+#include <gtest/gtest.h>

@@ -1,0 +1,2 @@
+// Placeholder: filled by the friction test family.
+#include <gtest/gtest.h>

@@ -1,0 +1,2 @@
+// Placeholder: filled by the impacts test family.
+#include <gtest/gtest.h>

@@ -1,0 +1,2 @@
+// Placeholder: filled by the periodic test family.
+#include <gtest/gtest.h>

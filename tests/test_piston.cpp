@@ -1,0 +1,2 @@
+// Placeholder: filled by the piston test family.
+#include <gtest/gtest.h>

@@ -1,0 +1,2 @@
+// Placeholder: filled by the solver test family.
+#include <gtest/gtest.h>

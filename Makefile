@@ -29,7 +29,7 @@ test-slow: build
 	ctest --preset slow
 
 demo: build
-	./build/release/apps/compacta-demo --out out/demo
+	./build/release/apps/compacta-demo
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

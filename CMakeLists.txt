@@ -17,6 +17,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(scenes)
+add_subdirectory(run)
 add_subdirectory(apps)
 
 if(COMPACTA_BUILD_TESTS)

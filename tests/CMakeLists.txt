@@ -1,20 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# compacta_test(NAME file.cpp... [LABELS l...]): one GoogleTest executable, each TEST a ctest case.
-function(compacta_test name)
-  cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
-  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
-  target_link_libraries(${name} PRIVATE compacta_engine compacta_scenes GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "unit;${T_LABELS}")
+# Every tests/test_*.cpp is one GoogleTest executable; each TEST becomes a ctest case labelled
+# `unit`. Files named tests/slow_*.cpp are labelled `slow` (not run by `make test`).
+file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB slow_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow_*.cpp)
+
+function(compacta_test source label)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE compacta_run compacta_scenes compacta_engine
+                                        GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    COMPACTA_BINARY_DIR="${PROJECT_BINARY_DIR}" COMPACTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    COMPACTA_PYTHON="/usr/bin/python3")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${label})
 endfunction()
 
-compacta_test(test_statics test_statics.cpp)
-compacta_test(test_impacts test_impacts.cpp)
-compacta_test(test_periodic test_periodic.cpp)
-compacta_test(test_energy test_energy.cpp)
-compacta_test(test_friction test_friction.cpp)
-compacta_test(test_cohesion test_cohesion.cpp)
-compacta_test(test_piston test_piston.cpp)
-compacta_test(test_solver test_solver.cpp)
-compacta_test(test_determinism test_determinism.cpp)
+foreach(t ${unit_tests})
+  compacta_test(${t} unit)
+endforeach()
+foreach(t ${slow_tests})
+  compacta_test(${t} slow)
+endforeach()

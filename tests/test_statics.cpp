@@ -98,8 +98,10 @@ TEST(Statics, FrictionalPileFloorForceEqualsTotalWeight) {
       WorldSettings ws;
       ws.time_step = dt;
       ws.gravity = {0.0, -g};
-      ws.solver.tolerance = 1e-12;
-      ws.solver.max_sweeps = 100000;
+      // ε = 1e-10: the pile is statically indeterminate, and at ε = 1e-12 the impulses keep
+      // wandering at the round-off level (Σ|ΔR|/Σ|R| ≈ 3e-12) along the null space.
+      ws.solver.tolerance = 1e-10;
+      ws.solver.max_sweeps = 10000;
       ws.particle_material.friction = mu;
       World w(ws);
       const BodyId floor =
@@ -112,6 +114,7 @@ TEST(Statics, FrictionalPileFloorForceEqualsTotalWeight) {
       const BodyId c = w.add_disk({.position = top});
       const int steps = static_cast<int>(std::lround(1.0 / dt));  // one unit of time
       for (int s = 0; s < steps; ++s) w.step();
+      EXPECT_EQ(w.run_stats().steps_at_cap, 0u) << "dt " << dt << " mu " << mu;
       if (mu > 0.0) {
         const double weight = 3.0 * w.mass(a) * g;
         const Vec2 f = w.contact_force_on(floor);

@@ -1,0 +1,5 @@
+#pragma once
+
+namespace compacta {
+const char* version();
+}  // namespace compacta

@@ -11,6 +11,7 @@ add_library(compacta_engine
   integrate.cpp
   neighbour_search.cpp
   solver_nlgs.cpp
+  state_io.cpp
   step.cpp
   world.cpp
 )

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <span>
 #include <vector>
 
@@ -71,6 +72,9 @@ class ContactSet {
   std::span<const ContactRow> rows() const { return rows_; }
   std::span<const ContactInfo> info() const { return info_; }
   std::size_t size() const { return rows_.size(); }
+
+  void write_state(std::ostream& out) const;
+  void read_state(std::istream& in);
 
  private:
   std::vector<ContactRow> rows_;

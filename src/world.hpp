@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <vector>
 
 #include "bodies.hpp"
@@ -91,6 +92,11 @@ class World {
   Vec2 contact_force_on(BodyId b) const;
   const RunStats& run_stats() const { return run_; }
   const StepStats& last_step() const { return last_; }
+
+  // Complete state for checkpoints (state_io.cpp): a World made with the same settings that
+  // reads it continues bit-identically.
+  void write_state(std::ostream& out) const;
+  void read_state(std::istream& in);
 
  private:
   double alert_distance() const;

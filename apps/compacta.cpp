@@ -1,0 +1,68 @@
+// compacta: the command line. `compacta run SCENARIO.toml --out DIR`, `compacta run --resume DIR`,
+// `compacta check SCENARIO.toml`. The scenario keys listed by --help come from the same list the
+// parser uses (run/scenario_keys.cpp).
+#include <unistd.h>
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "runner.hpp"
+#include "scenario_io.hpp"
+#include "scenario_keys.hpp"
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace compacta;
+  CLI::App app{"compacta: Contact Dynamics compaction of cohesive powders"};
+  app.set_version_flag("--version", version());
+  app.require_subcommand(1);
+  const std::string keys = "\nScenario keys (TOML, key = default):\n" + describe_scenario_keys();
+
+  std::string scenario_path;
+  RunOptions options;
+  auto* run = app.add_subcommand("run", "run a scenario and write its outputs to a folder");
+  run->add_option("scenario", scenario_path, "scenario file (TOML)");
+  run->add_option("--out", options.out_dir, "output folder (must not exist or be empty)");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
+  run->footer(keys);
+
+  std::string check_path;
+  auto* check = app.add_subcommand("check", "validate a scenario without running it");
+  check->add_option("scenario", check_path, "scenario file (TOML)")->required();
+  app.footer(keys);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (check->parsed()) {
+      const Scenario s = read_scenario(check_path);
+      std::printf("%s: valid\n", check_path.c_str());
+      return 0;
+    }
+    options.progress = isatty(STDERR_FILENO) != 0;
+    if (!resume_dir.empty()) {
+      if (!scenario_path.empty() || !options.out_dir.empty()) {
+        std::fprintf(stderr, "compacta run --resume DIR takes no scenario and no --out\n");
+        return 2;
+      }
+      options.out_dir = resume_dir;
+      options.resume = true;
+      return run_in_folder(options);
+    }
+    if (scenario_path.empty() || options.out_dir.empty()) {
+      std::fprintf(stderr, "compacta run needs a scenario and --out DIR (see --help)\n");
+      return 2;
+    }
+    return run_scenario(read_scenario(scenario_path), options);
+  } catch (const ScenarioError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "compacta: %s\n", e.what());
+    return 1;
+  }
+}

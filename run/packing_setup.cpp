@@ -1,0 +1,59 @@
+#include "packing_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "packing_csv.hpp"
+
+namespace compacta {
+
+Packing make_initial_packing(const Scenario& s) {
+  const auto& p = s.packing;
+  switch (p.kind) {
+    case PackingKind::ballistic: {
+      double period_x = s.box.period_x;
+      if (s.box.aspect_ratio > 0.0) {
+        // N π r² = ν L_x L_y with L_y = AR · L_x.
+        period_x = std::sqrt(p.count * std::numbers::pi * p.radius * p.radius /
+                             (kBallisticSolidFraction * s.box.aspect_ratio));
+      }
+      return ballistic_deposit({.count = p.count,
+                                .radius = p.radius,
+                                .period_x = period_x,
+                                .capture_distance = p.capture_distance,
+                                .seed = s.seed});
+    }
+    case PackingKind::fractal:
+      return fractal_packing({.levels = p.fractal_levels, .radius = p.radius});
+    case PackingKind::file:
+      return read_packing_csv(std::filesystem::path(s.source_dir) / p.file);
+  }
+  return {};
+}
+
+scenes::CompactionBox place_packing(World& world, const Scenario& s, const Packing& packing) {
+  scenes::CompactionBox box;
+  double top = 0.0;
+  double mass = 0.0;
+  for (std::size_t k = 0; k < packing.centres.size(); ++k) {
+    const double r = packing.radii[k];
+    box.disks.push_back(world.add_disk(
+        {.position = packing.centres[k], .radius = r, .density = s.packing.density}));
+    mass += world.mass(box.disks.back());
+    top = std::max(top, packing.centres[k].y + r);
+  }
+  box.floor = world.add_wall({.point = {0.0, 0.0}, .normal = {0.0, 1.0}, .material = s.floor});
+  const double piston_mass = s.piston.mass > 0.0 ? s.piston.mass : s.piston.mass_ratio * mass;
+  box.piston = world.add_piston({.y = top,
+                                 .mass = piston_mass,
+                                 .drive = PistonDrive::force,
+                                 .force = 0.0,
+                                 .feels_gravity = true,
+                                 .material = s.piston_material});
+  world.form_necks(0.5 * s.particles.cohesion_range);
+  return box;
+}
+
+}  // namespace compacta

@@ -1,0 +1,22 @@
+// From a scenario to the initial state: the packing (ballistic, fractal or a CSV file) and the
+// compaction box around it (floor, piston on the highest particle, necks where disks touch).
+#pragma once
+
+#include "packings.hpp"
+#include "scenario.hpp"
+#include "scenes.hpp"
+#include "world.hpp"
+
+namespace compacta {
+
+// Solid fraction of ballistic deposits used to turn an aspect ratio into L_x (box.aspect_ratio):
+// the whole-deposit value measured for N ≈ 10³ (docs/packings.md).
+inline constexpr double kBallisticSolidFraction = 0.33;
+
+Packing make_initial_packing(const Scenario& s);
+
+// Adds the disks, the floor (y = 0) and the piston (resting on the highest disk, mass from the
+// scenario) to the world, and gives necks to the touching pairs (gap < d_c/2).
+scenes::CompactionBox place_packing(World& world, const Scenario& s, const Packing& packing);
+
+}  // namespace compacta

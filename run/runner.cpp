@@ -1,0 +1,492 @@
+#include "runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "measure.hpp"
+#include "observables.hpp"
+#include "output_files.hpp"
+#include "packing_setup.hpp"
+#include "scenario_io.hpp"
+#include "version.hpp"
+
+namespace compacta {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uint64_t kCheckpointMagic = 0x314b43504d4f43ull;  // "COMPCK1"
+
+// Everything of the run besides the World that later steps and outputs depend on. Trivially
+// copyable: it is written into the checkpoint as it is.
+struct RunState {
+  std::uint64_t step = 0;
+  std::int32_t level = 0;  // quasi-static level
+  std::uint64_t level_start_step = 0;
+  std::uint64_t quiet_steps = 0;  // consecutive steps at rest
+  double applied_stress = 0.0;    // σ on the piston now [force/length]
+  double piston_work = 0.0;       // work of the piston on the particles
+  double gravity_work = 0.0;
+  double initial_kinetic = 0.0;
+  double initial_nu = 0.0;
+  double initial_z = 0.0;
+  std::uint32_t floor = 0, piston = 0;  // body indices
+  double period_x = 0.0;                // L_x of the packing [length]
+  std::int32_t vtk_frames = 0;
+  std::uint64_t series_bytes = 0, profiles_bytes = 0, levels_bytes = 0;
+  std::int32_t finished = 0;  // 1 at rest / target reached, 2 time limit
+  double wall_seconds = 0.0;
+};
+
+WorldSettings world_settings(const Scenario& s, double period_x) {
+  WorldSettings ws;
+  ws.time_step = s.time_step;
+  ws.gravity = {0.0, -s.gravity};
+  ws.periodic_x = true;
+  ws.period_x = period_x;
+  ws.particle_material = s.particles;
+  if (s.protocol.kind == ProtocolKind::vmin) {
+    // V_min (paper Sec. 2): cohesion and rolling friction off, Coulomb friction kept.
+    ws.particle_material.cohesion_force = 0.0;
+    ws.particle_material.rolling_friction = 0.0;
+  }
+  ws.solver = s.solver;
+  ws.solver.seed = s.seed;
+  return ws;
+}
+
+// σ̃ → σ: σ = σ̃ F_c / r^(d−1), d = 2 (paper Eq. 3).
+double stress_of(const Scenario& s, double sigma_tilde) {
+  return sigma_tilde * s.particles.cohesion_force / s.packing.radius;
+}
+
+double level_stress_tilde(const Scenario& s, int level) {
+  const auto& p = s.protocol;
+  if (p.levels <= 1) return p.stress_start;
+  const double f = static_cast<double>(level) / (p.levels - 1);
+  return p.stress_start * std::pow(p.stress_end / p.stress_start, f);
+}
+
+std::uint64_t steps_for(double interval, double dt) {
+  if (interval <= 0.0) return 0;
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
+}
+
+class Run {
+ public:
+  Run(const Scenario& s, const RunOptions& o) : s_(s), o_(o), dir_(o.out_dir) {}
+
+  int start_fresh();
+  int resume();
+
+ private:
+  int loop();
+  void begin_protocol();
+  bool step_protocol();  // false when the run is over
+  void after_step(double piston_y_before);
+  bool diverged(std::string& why) const;
+  void write_series_row();
+  void write_profile();
+  void write_vtk_frame();
+  void write_checkpoint();
+  void read_checkpoint();
+  void write_summary(const char* status);
+  void log_progress(bool force);
+  void open_outputs(bool append);
+  void flush_outputs();
+
+  Scenario s_;
+  RunOptions o_;
+  fs::path dir_;
+  std::unique_ptr<World> world_;
+  scenes::CompactionBox box_;
+  RunState st_;
+  std::vector<double> vtk_times_;
+  double nu_max_ = 0.0;
+  double particle_area_ = 0.0;
+  OutputFiles files_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_log_ = started_;
+  std::uint64_t steps_this_session_ = 0;
+};
+
+void Run::begin_protocol() {
+  const auto& p = s_.protocol;
+  const BodyId piston{st_.piston};
+  switch (p.kind) {
+    case ProtocolKind::shock:
+    case ProtocolKind::vmin:
+      st_.applied_stress = stress_of(s_, p.stress);
+      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
+      break;
+    case ProtocolKind::strain:
+      st_.applied_stress = 0.0;
+      world_->set_piston_velocity(piston, -p.velocity);
+      break;
+    case ProtocolKind::quasistatic:
+      st_.applied_stress = stress_of(s_, level_stress_tilde(s_, 0));
+      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
+      break;
+  }
+}
+
+int Run::start_fresh() {
+  if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+    std::fprintf(stderr,
+                 "%s: output folder exists and is not empty; choose another --out or continue "
+                 "it with --resume\n",
+                 dir_.c_str());
+    return kRunBadInput;
+  }
+  fs::create_directories(dir_);
+  write_text_atomically(dir_ / "scenario.toml", write_scenario(s_));
+  const Packing packing = make_initial_packing(s_);
+  world_ = std::make_unique<World>(world_settings(s_, packing.period_x));
+  box_ = place_packing(*world_, s_, packing);
+  st_.floor = box_.floor.index;
+  st_.piston = box_.piston.index;
+  st_.period_x = packing.period_x;
+  nu_max_ = s_.analysis.nu_max;
+  begin_protocol();
+  const Measurement m = measure(*world_, box_, nu_max_);
+  st_.initial_kinetic = m.kinetic_energy;
+  st_.initial_nu = m.nu;
+  st_.initial_z = m.z;
+  open_outputs(false);
+  write_series_row();
+  if (s_.output.profile_interval > 0) write_profile();
+  write_vtk_frame();
+  if (s_.output.png) write_picture(*world_, box_, dir_ / "initial.png");
+  if (!o_.quiet) {
+    std::printf("compacta %s: %zu disks, L_x = %g, initial solid fraction %.4f, z = %.3f\n",
+                version(), box_.disks.size(), world_->settings().period_x, m.nu, m.z);
+  }
+  return loop();
+}
+
+int Run::resume() {
+  const fs::path scenario = dir_ / "scenario.toml";
+  if (!fs::exists(scenario) || !fs::exists(dir_ / "checkpoint.bin")) {
+    std::fprintf(stderr, "%s: no scenario.toml and checkpoint.bin to resume from\n", dir_.c_str());
+    return kRunBadInput;
+  }
+  s_ = read_scenario(scenario.string());
+  read_checkpoint();
+  if (st_.finished) {
+    std::fprintf(stderr, "%s: this run has already finished\n", dir_.c_str());
+    return kRunOk;
+  }
+  open_outputs(true);
+  if (!o_.quiet) {
+    std::printf("resuming %s at step %llu (t = %g)\n", dir_.c_str(),
+                static_cast<unsigned long long>(st_.step), world_->time());
+  }
+  return loop();
+}
+
+int Run::loop() {
+  const std::uint64_t series_every = steps_for(s_.output.series_interval, s_.time_step);
+  const std::uint64_t profile_every = steps_for(s_.output.profile_interval, s_.time_step);
+  const std::uint64_t vtk_every = steps_for(s_.output.vtk_interval, s_.time_step);
+  const auto checkpoint_every = static_cast<std::uint64_t>(s_.output.checkpoint_steps);
+  bool running = true;
+  while (running) {
+    const double y_before = world_->position(box_.piston).y;
+    world_->step();
+    ++st_.step;
+    ++steps_this_session_;
+    after_step(y_before);
+    std::string why;
+    if (diverged(why)) {
+      flush_outputs();
+      std::fprintf(stderr,
+                   "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
+                   "checkpoint is kept in %s\n",
+                   static_cast<unsigned long long>(st_.step), world_->time(), why.c_str(),
+                   (dir_ / "checkpoint.bin").c_str());
+      write_summary("diverged");
+      return kRunDiverged;
+    }
+    running = step_protocol();
+    if (series_every && st_.step % series_every == 0) write_series_row();
+    if (profile_every && st_.step % profile_every == 0) write_profile();
+    if (vtk_every && st_.step % vtk_every == 0) write_vtk_frame();
+    if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
+    log_progress(false);
+    if (o_.abort_after_steps >= 0 &&
+        steps_this_session_ >= static_cast<std::uint64_t>(o_.abort_after_steps)) {
+      return kRunAborted;  // as if killed: no final outputs, files as they are
+    }
+  }
+  if (series_every == 0 || st_.step % series_every != 0) write_series_row();
+  if (vtk_every == 0 || st_.step % vtk_every != 0) write_vtk_frame();
+  if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
+  log_progress(true);
+  write_checkpoint();  // the finished state, so --resume says it is done
+  write_summary(st_.finished == 1 ? "finished" : "time_limit");
+  return kRunOk;
+}
+
+void Run::after_step(double y_before) {
+  const double dy = world_->position(box_.piston).y - y_before;
+  // Work of the piston on the particles: the force the particles feel from it times its
+  // displacement (positive when it compresses).
+  const Vec2 on_piston = world_->contact_force_on(box_.piston);
+  st_.piston_work += -on_piston.y * dy;
+  if (s_.gravity != 0.0) {
+    const double dt = s_.time_step;
+    for (const BodyId d : box_.disks) {
+      st_.gravity_work += world_->mass(d) * (-s_.gravity) * world_->velocity(d).y * dt;
+    }
+  }
+}
+
+bool Run::diverged(std::string& why) const {
+  const double y = world_->position(box_.piston).y;
+  if (!std::isfinite(y) || !std::isfinite(world_->velocity(box_.piston).y)) {
+    why = "the piston position is not finite";
+    return true;
+  }
+  if (!std::isfinite(world_->last_step().residual)) {
+    why = "the solver residual is not finite";
+    return true;
+  }
+  const double r = s_.packing.radius;
+  for (const BodyId d : box_.disks) {
+    const Vec2 x = world_->position(d);
+    const Vec2 v = world_->velocity(d);
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(v.x) || !std::isfinite(v.y)) {
+      why = "a particle position or velocity is not finite";
+      return true;
+    }
+    if (x.y < -r || x.y > y + r) {
+      why = "a particle left the box between floor and piston";
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Run::step_protocol() {
+  const auto& p = s_.protocol;
+  // Only what the protocol decides on, every step: kinetic energy, piston velocity, ν, and the
+  // stress on the piston. The full Measurement is taken for outputs.
+  const double n = static_cast<double>(box_.disks.size());
+  const double kinetic = kinetic_energy(*world_, box_).disks();
+  const double piston_vy = world_->velocity(box_.piston).y;
+  const double nu = solid_fraction(*world_, box_);
+  const bool quiet =
+      kinetic / n < p.rest_energy * s_.particles.cohesion_force * s_.packing.radius &&
+      std::abs(piston_vy) < p.rest_velocity;
+  st_.quiet_steps = quiet ? st_.quiet_steps + 1 : 0;
+  const std::uint64_t rest_steps = std::max<std::uint64_t>(1, steps_for(p.rest_time, s_.time_step));
+  const bool at_rest = st_.quiet_steps >= rest_steps;
+  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
+  const bool out_of_time = level_time >= p.max_time;
+  switch (p.kind) {
+    case ProtocolKind::shock:
+    case ProtocolKind::vmin:
+      if (at_rest || out_of_time) {
+        st_.finished = at_rest ? 1 : 2;
+        if (p.kind == ProtocolKind::vmin) nu_max_ = nu;
+        return false;
+      }
+      return true;
+    case ProtocolKind::strain: {
+      const double sigma_tilde_y =
+          piston_contact_stress(*world_, box_) * s_.packing.radius / s_.particles.cohesion_force;
+      if (nu >= p.final_solid_fraction || sigma_tilde_y >= p.max_stress || out_of_time) {
+        st_.finished = out_of_time ? 2 : 1;
+        return false;
+      }
+      return true;
+    }
+    case ProtocolKind::quasistatic:
+      if (!(at_rest || out_of_time)) return true;
+      {
+        // Record the relaxed state of this level (levels.csv), then raise the stress.
+        const double sigma_tilde = level_stress_tilde(s_, st_.level);
+        files_.write_level(st_.level, sigma_tilde, measure(*world_, box_, nu_max_), at_rest, s_);
+        ++st_.level;
+        if (st_.level >= p.levels) {
+          st_.finished = 1;
+          return false;
+        }
+        st_.level_start_step = st_.step;
+        st_.quiet_steps = 0;
+        st_.applied_stress = stress_of(s_, level_stress_tilde(s_, st_.level));
+        world_->set_piston_force(box_.piston, st_.applied_stress * world_->settings().period_x);
+        return true;
+      }
+  }
+  return false;
+}
+
+void Run::open_outputs(bool append) {
+  files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
+}
+
+void Run::flush_outputs() {
+  files_.flush();
+}
+
+void Run::write_series_row() {
+  const Measurement m = measure(*world_, box_, nu_max_);
+  const double energy_in = st_.piston_work + st_.gravity_work;
+  SeriesRow row;
+  row.step = st_.step;
+  row.m = m;
+  row.applied_stress = st_.applied_stress;
+  row.stress_scale = s_.packing.radius / s_.particles.cohesion_force;
+  row.piston_work = st_.piston_work;
+  row.gravity_work = st_.gravity_work;
+  row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
+  row.run = world_->run_stats();
+  row.last = world_->last_step();
+  files_.write_series(row);
+}
+
+void Run::write_profile() {
+  files_.write_profile(*world_, box_, s_.output.profile_bins);
+}
+
+void Run::write_vtk_frame() {
+  files_.write_vtk(*world_, dir_, st_.vtk_frames, vtk_times_);
+  ++st_.vtk_frames;
+}
+
+void Run::write_checkpoint() {
+  flush_outputs();
+  files_.sizes(st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
+  st_.wall_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  started_ = std::chrono::steady_clock::now();
+  std::ostringstream out(std::ios::binary);
+  out.write(reinterpret_cast<const char*>(&kCheckpointMagic), sizeof kCheckpointMagic);
+  out.write(reinterpret_cast<const char*>(&st_), sizeof st_);
+  out.write(reinterpret_cast<const char*>(&nu_max_), sizeof nu_max_);
+  const std::uint64_t frames = vtk_times_.size();
+  out.write(reinterpret_cast<const char*>(&frames), sizeof frames);
+  out.write(reinterpret_cast<const char*>(vtk_times_.data()),
+            static_cast<std::streamsize>(frames * sizeof(double)));
+  world_->write_state(out);
+  write_text_atomically(dir_ / "checkpoint.bin", out.str());
+}
+
+void Run::read_checkpoint() {
+  std::ifstream in(dir_ / "checkpoint.bin", std::ios::binary);
+  std::uint64_t magic = 0;
+  in.read(reinterpret_cast<char*>(&magic), sizeof magic);
+  if (!in || magic != kCheckpointMagic) throw std::runtime_error("checkpoint.bin is not valid");
+  in.read(reinterpret_cast<char*>(&st_), sizeof st_);
+  in.read(reinterpret_cast<char*>(&nu_max_), sizeof nu_max_);
+  std::uint64_t frames = 0;
+  in.read(reinterpret_cast<char*>(&frames), sizeof frames);
+  if (!in || frames > (1u << 30)) throw std::runtime_error("checkpoint.bin is truncated");
+  vtk_times_.resize(frames);
+  in.read(reinterpret_cast<char*>(vtk_times_.data()),
+          static_cast<std::streamsize>(frames * sizeof(double)));
+  // A World with the scenario's settings, then its complete state from the checkpoint.
+  world_ = std::make_unique<World>(world_settings(s_, st_.period_x));
+  world_->read_state(in);
+  box_.floor = {st_.floor};
+  box_.piston = {st_.piston};
+  box_.disks.clear();
+  for (const auto d : world_->bodies().disks) box_.disks.push_back({d});
+}
+
+void Run::write_summary(const char* status) {
+  const Measurement m = measure(*world_, box_, nu_max_);
+  const RunStats& r = world_->run_stats();
+  const double scale = s_.packing.radius / s_.particles.cohesion_force;
+  nlohmann::ordered_json j;
+  j["compacta_version"] = version();
+  j["status"] = status;
+  j["at_rest"] = st_.finished == 1;
+  j["protocol"] = scenario_value(s_, "protocol.kind");
+  j["particles"] = box_.disks.size();
+  j["period_x"] = world_->settings().period_x;
+  j["time"] = world_->time();
+  j["steps"] = r.steps;
+  j["steps_at_sweep_cap"] = r.steps_at_cap;
+  j["mean_sweeps"] = r.steps ? static_cast<double>(r.sweeps) / static_cast<double>(r.steps) : 0.0;
+  j["max_sweeps_in_a_step"] = r.max_sweeps_in_a_step;
+  j["wall_time_s"] =
+      st_.wall_seconds +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  j["initial"] = {{"nu", st_.initial_nu}, {"z", st_.initial_z}};
+  nlohmann::ordered_json f;
+  f["nu"] = m.nu;
+  f["volume_excess"] = m.volume_excess >= 0 ? nlohmann::ordered_json(m.volume_excess) : nullptr;
+  f["nu_max"] = nu_max_ > 0 ? nlohmann::ordered_json(nu_max_) : nullptr;
+  f["sigma_applied"] = st_.applied_stress;
+  f["sigma_tilde_applied"] = st_.applied_stress * scale;
+  f["sigma_x"] = m.sigma_xx;
+  f["sigma_y"] = m.sigma_yy;
+  f["sigma_tilde_x"] = m.sigma_xx * scale;
+  f["sigma_tilde_y"] = m.sigma_yy * scale;
+  f["sigma_tilde_piston"] = m.sigma_piston * scale;
+  f["z"] = m.z;
+  f["z_no_rattlers"] = m.z_no_rattlers;
+  f["necks"] = m.necks;
+  f["kinetic_energy"] = m.kinetic_energy;
+  f["piston_work"] = st_.piston_work;
+  f["dissipated_energy"] =
+      st_.piston_work + st_.gravity_work - (m.kinetic_energy - st_.initial_kinetic);
+  j["final"] = f;
+  j["necks_formed"] = r.necks_formed;
+  j["necks_broken"] = r.necks_broken;
+  if (s_.protocol.kind == ProtocolKind::quasistatic) j["levels_file"] = "levels.csv";
+  write_text_atomically(dir_ / "summary.json", j.dump(2) + "\n");
+}
+
+void Run::log_progress(bool force) {
+  if (o_.quiet) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_log_).count();
+  if (!force && since < (o_.progress ? 0.2 : 5.0)) return;
+  last_log_ = now;
+  const Measurement m = measure(*world_, box_, nu_max_);
+  const double elapsed = std::chrono::duration<double>(now - started_).count();
+  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
+  const double frac = std::min(1.0, level_time / s_.protocol.max_time);
+  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "step %9llu  t %9.3f  nu %.4f  piston v %+.2e  sweeps %4d  eta <= %.0f s",
+                static_cast<unsigned long long>(st_.step), world_->time(), m.nu, m.piston_vy,
+                world_->last_step().sweeps, eta);
+  if (o_.progress) {
+    const int width = 20;
+    const int filled = static_cast<int>(frac * width);
+    std::fprintf(stderr, "\r[%.*s%*s] %s", filled, "####################", width - filled, "",
+                 line);
+    if (force) std::fprintf(stderr, "\n");
+  } else {
+    std::printf("%s\n", line);
+    std::fflush(stdout);
+  }
+}
+
+}  // namespace
+
+int run_scenario(const Scenario& scenario, const RunOptions& options) {
+  Run run(scenario, options);
+  return run.start_fresh();
+}
+
+int run_in_folder(const RunOptions& options) {
+  Run run(Scenario{}, options);
+  return run.resume();
+}
+
+}  // namespace compacta

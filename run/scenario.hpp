@@ -1,0 +1,87 @@
+// A compaction scenario: everything one run needs, as plain structs with units and defaults.
+// A scenario file (TOML) is these structs serialised; the key list in scenario_keys.cpp drives
+// the parser, the validation, `compacta --help` and the resolved scenario.toml of every run.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "settings.hpp"
+
+namespace compacta {
+
+enum class PackingKind : std::uint8_t { ballistic, fractal, file };
+enum class ProtocolKind : std::uint8_t { shock, strain, vmin, quasistatic };
+
+struct PackingSpec {
+  PackingKind kind = PackingKind::ballistic;
+  int count = 400;                // N, number of disks (ballistic) [1]
+  double radius = 1.0;            // r [length]
+  double density = 1.0;           // ρ [mass/length²]
+  double capture_distance = 0.0;  // r_capt of the ballistic deposit [length]
+  int fractal_levels = 3;         // recursion depth of the fractal packing [1]
+  std::string file;               // CSV packing (kind = file), relative to the scenario file
+};
+
+struct BoxSpec {
+  double period_x = 40.0;  // L_x [length]; ignored when aspect_ratio > 0
+  // L_y/L_x of the initial deposit; > 0 chooses L_x for the given N from the measured solid
+  // fraction of ballistic deposits (0 = use period_x) [1]
+  double aspect_ratio = 0.0;
+};
+
+struct PistonSpec {
+  double mass = 0.0;        // M_p [mass]; 0 = mass_ratio × total particle mass
+  double mass_ratio = 1.0;  // M_p in units of the total particle mass [1]
+};
+
+struct ProtocolSpec {
+  ProtocolKind kind = ProtocolKind::shock;
+  double stress = 1.0;                // σ̃ = σ r/F_c applied by the piston (shock, vmin) [1]
+  double velocity = 0.05;             // piston speed of strain control [length/time]
+  double final_solid_fraction = 0.8;  // strain control stops at this ν [1]
+  double max_stress = 1e3;            // strain control stops when σ̃_y exceeds it [1]
+  double stress_start = 0.01;         // quasi-static: first σ̃ level [1]
+  double stress_end = 10.0;           // quasi-static: last σ̃ level [1]
+  int levels = 10;                    // quasi-static: number of log-spaced levels [1]
+  double max_time = 1e4;              // a run (or a quasi-static level) stops at this time [time]
+  // At rest: kinetic energy per particle below rest_energy and |piston velocity| below
+  // rest_velocity during rest_time.
+  double rest_energy = 1e-8;    // [F_c r] per particle
+  double rest_velocity = 1e-4;  // [length/time]
+  double rest_time = 1.0;       // [time]
+};
+
+struct OutputSpec {
+  double series_interval = 0.1;   // time between rows of series.csv [time]
+  double profile_interval = 1.0;  // time between profiles [time]; 0 = none
+  int profile_bins = 40;          // bins of the profiles along y [1]
+  double vtk_interval = 0.0;      // time between ParaView frames [time]; 0 = first and last only
+  bool png = true;                // pictures of the initial and final states
+  int checkpoint_steps = 5000;    // steps between checkpoints [1]; 0 = none
+  bool progress = true;           // progress bar on a terminal
+};
+
+struct AnalysisSpec {
+  double nu_max = 0.0;  // ν_max of the V_min run for the volume excess (0 = unknown) [1]
+};
+
+struct Scenario {
+  std::uint64_t seed = 1;  // seed of the packing and of the solver's sweep order
+  PackingSpec packing{};
+  Material particles{.friction = 0.3, .rolling_friction = 0.1, .cohesion_force = 1.0};
+  Material floor{};  // bottom wall: frictionless, non-cohesive
+  Material piston_material{};
+  BoxSpec box{};
+  PistonSpec piston{};
+  ProtocolSpec protocol{};
+  double time_step = 5e-3;  // Δt [time]
+  SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000};
+  double gravity = 0.0;  // g along −y [length/time²]
+  OutputSpec output{};
+  AnalysisSpec analysis{};
+  std::string source_dir;  // directory of the scenario file (not a key)
+};
+
+}  // namespace compacta

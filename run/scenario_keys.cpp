@@ -1,0 +1,287 @@
+#include "scenario_keys.hpp"
+
+#include <toml++/toml.h>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+
+namespace compacta {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string format_double(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string range_text(double lo, double hi, bool lo_open) {
+  std::string s = lo_open ? "(" : "[";
+  s += format_double(lo) + ", " + (hi == kInf ? std::string("inf") : format_double(hi)) + "]";
+  return s;
+}
+
+template <class F>
+ScenarioKey real(std::string path, std::string unit, std::string help, F ref, double lo = 0.0,
+                 double hi = kInf, bool lo_open = false) {
+  ScenarioKey k{std::move(path), "float", std::move(unit), std::move(help), {}, {}};
+  k.read = [=](Scenario& s, const toml::node& n) -> std::string {
+    double v;
+    if (auto f = n.value_exact<double>()) {
+      v = *f;
+    } else if (auto i = n.value_exact<std::int64_t>()) {
+      v = static_cast<double>(*i);
+    } else {
+      return "expected a number";
+    }
+    if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo)) {
+      return "value " + format_double(v) + " out of range " + range_text(lo, hi, lo_open);
+    }
+    ref(s) = v;
+    return "";
+  };
+  k.write = [=](const Scenario& s) { return format_double(ref(const_cast<Scenario&>(s))); };
+  return k;
+}
+
+template <class T, class F>
+ScenarioKey integer(std::string path, std::string unit, std::string help, F ref, double lo,
+                    double hi) {
+  ScenarioKey k{std::move(path), "integer", std::move(unit), std::move(help), {}, {}};
+  k.read = [=](Scenario& s, const toml::node& n) -> std::string {
+    auto i = n.value_exact<std::int64_t>();
+    if (!i) return "expected an integer";
+    if (static_cast<double>(*i) < lo || static_cast<double>(*i) > hi) {
+      return "value " + std::to_string(*i) + " out of range " + range_text(lo, hi, false);
+    }
+    ref(s) = static_cast<T>(*i);
+    return "";
+  };
+  k.write = [=](const Scenario& s) { return std::to_string(ref(const_cast<Scenario&>(s))); };
+  return k;
+}
+
+template <class F>
+ScenarioKey boolean(std::string path, std::string help, F ref) {
+  ScenarioKey k{std::move(path), "boolean", "-", std::move(help), {}, {}};
+  k.read = [=](Scenario& s, const toml::node& n) -> std::string {
+    auto b = n.value_exact<bool>();
+    if (!b) return "expected true or false";
+    ref(s) = *b;
+    return "";
+  };
+  k.write = [=](const Scenario& s) {
+    return std::string(ref(const_cast<Scenario&>(s)) ? "true" : "false");
+  };
+  return k;
+}
+
+std::string quote(const std::string& v) {
+  std::string q = "\"";
+  for (const char c : v) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+template <class F>
+ScenarioKey text(std::string path, std::string help, F ref) {
+  ScenarioKey k{std::move(path), "string", "-", std::move(help), {}, {}};
+  k.read = [=](Scenario& s, const toml::node& n) -> std::string {
+    auto v = n.value_exact<std::string>();
+    if (!v) return "expected a string";
+    ref(s) = *v;
+    return "";
+  };
+  k.write = [=](const Scenario& s) { return quote(ref(const_cast<Scenario&>(s))); };
+  return k;
+}
+
+template <class E, class F>
+ScenarioKey choice(std::string path, std::string help, F ref,
+                   std::vector<std::pair<std::string, E>> options) {
+  std::string names;
+  for (const auto& o : options) names += (names.empty() ? "" : "|") + o.first;
+  ScenarioKey k{std::move(path), "one of " + names, "-", std::move(help), {}, {}};
+  k.read = [=](Scenario& s, const toml::node& n) -> std::string {
+    auto v = n.value_exact<std::string>();
+    if (!v) return "expected a string, one of " + names;
+    for (const auto& o : options) {
+      if (o.first == *v) {
+        ref(s) = o.second;
+        return "";
+      }
+    }
+    return "unknown value \"" + *v + "\", expected one of " + names;
+  };
+  k.write = [=](const Scenario& s) {
+    const E e = ref(const_cast<Scenario&>(s));
+    for (const auto& o : options) {
+      if (o.second == e) return quote(o.first);
+    }
+    return quote("?");
+  };
+  return k;
+}
+
+// The keys of one Material, under `prefix`.
+template <class F>
+void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F ref) {
+  keys.push_back(real(prefix + ".friction", "1", "Coulomb friction coefficient mu",
+                      [=](Scenario& s) -> double& { return ref(s).friction; }));
+  keys.push_back(real(prefix + ".rolling_friction", "1",
+                      "rolling friction coefficient mu_r (threshold mu_r rbar (R_n + F_c))",
+                      [=](Scenario& s) -> double& { return ref(s).rolling_friction; }));
+  keys.push_back(real(prefix + ".cohesion_force", "force", "neck strength F_c (0: no cohesion)",
+                      [=](Scenario& s) -> double& { return ref(s).cohesion_force; }));
+  keys.push_back(real(
+      prefix + ".cohesion_range", "length", "gap d_c at which a neck breaks",
+      [=](Scenario& s) -> double& { return ref(s).cohesion_range; }, 0.0, kInf, true));
+}
+
+std::vector<ScenarioKey> make_keys() {
+  std::vector<ScenarioKey> k;
+  k.push_back(integer<std::uint64_t>(
+      "seed", "-", "seed of the packing and of the sweep order",
+      [](Scenario& s) -> std::uint64_t& { return s.seed; }, 0, 9.0e15));
+  k.push_back(choice<PackingKind>("packing.kind", "initial packing",
+                                  [](Scenario& s) -> PackingKind& { return s.packing.kind; },
+                                  {{"ballistic", PackingKind::ballistic},
+                                   {"fractal", PackingKind::fractal},
+                                   {"file", PackingKind::file}}));
+  k.push_back(integer<int>(
+      "packing.count", "1", "number of disks N of a ballistic deposit",
+      [](Scenario& s) -> int& { return s.packing.count; }, 1, 1e7));
+  k.push_back(real(
+      "packing.radius", "length", "disk radius r",
+      [](Scenario& s) -> double& { return s.packing.radius; }, 0.0, kInf, true));
+  k.push_back(real(
+      "packing.density", "mass/length^2", "disk density rho",
+      [](Scenario& s) -> double& { return s.packing.density; }, 0.0, kInf, true));
+  k.push_back(real("packing.capture_distance", "length",
+                   "capture distance r_capt of the ballistic deposit (looser deposits)",
+                   [](Scenario& s) -> double& { return s.packing.capture_distance; }));
+  k.push_back(integer<int>(
+      "packing.fractal_levels", "1", "recursion depth of the fractal packing",
+      [](Scenario& s) -> int& { return s.packing.fractal_levels; }, 1, 8));
+  k.push_back(text("packing.file", "CSV packing for kind = \"file\" (relative to the scenario)",
+                   [](Scenario& s) -> std::string& { return s.packing.file; }));
+  material_keys(k, "particles", [](Scenario& s) -> Material& { return s.particles; });
+  material_keys(k, "floor", [](Scenario& s) -> Material& { return s.floor; });
+  material_keys(k, "piston_wall", [](Scenario& s) -> Material& { return s.piston_material; });
+  k.push_back(real(
+      "box.period_x", "length", "periodic box width L_x (unless aspect_ratio > 0)",
+      [](Scenario& s) -> double& { return s.box.period_x; }, 0.0, kInf, true));
+  k.push_back(real("box.aspect_ratio", "1",
+                   "L_y/L_x of the initial deposit; > 0 derives L_x from N (0: use period_x)",
+                   [](Scenario& s) -> double& { return s.box.aspect_ratio; }));
+  k.push_back(real("piston.mass", "mass", "piston mass M_p (0: mass_ratio x particle mass)",
+                   [](Scenario& s) -> double& { return s.piston.mass; }));
+  k.push_back(real(
+      "piston.mass_ratio", "1", "M_p as a multiple of the total particle mass",
+      [](Scenario& s) -> double& { return s.piston.mass_ratio; }, 0.0, kInf, true));
+  k.push_back(choice<ProtocolKind>("protocol.kind", "compaction protocol",
+                                   [](Scenario& s) -> ProtocolKind& { return s.protocol.kind; },
+                                   {{"shock", ProtocolKind::shock},
+                                    {"strain", ProtocolKind::strain},
+                                    {"vmin", ProtocolKind::vmin},
+                                    {"quasistatic", ProtocolKind::quasistatic}}));
+  k.push_back(real(
+      "protocol.stress", "1", "piston stress sigma~ = sigma r / F_c (shock, vmin)",
+      [](Scenario& s) -> double& { return s.protocol.stress; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.velocity", "length/time", "piston speed of strain control",
+      [](Scenario& s) -> double& { return s.protocol.velocity; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.final_solid_fraction", "1", "strain control stops at this nu",
+      [](Scenario& s) -> double& { return s.protocol.final_solid_fraction; }, 0.0, 1.0, true));
+  k.push_back(real(
+      "protocol.max_stress", "1", "strain control stops when sigma~_y exceeds it",
+      [](Scenario& s) -> double& { return s.protocol.max_stress; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.stress_start", "1", "quasi-static: first sigma~ level",
+      [](Scenario& s) -> double& { return s.protocol.stress_start; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.stress_end", "1", "quasi-static: last sigma~ level",
+      [](Scenario& s) -> double& { return s.protocol.stress_end; }, 0.0, kInf, true));
+  k.push_back(integer<int>(
+      "protocol.levels", "1", "quasi-static: number of log-spaced levels",
+      [](Scenario& s) -> int& { return s.protocol.levels; }, 1, 1000));
+  k.push_back(real(
+      "protocol.max_time", "time", "a run (a quasi-static level) stops at this time",
+      [](Scenario& s) -> double& { return s.protocol.max_time; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.rest_energy", "F_c r", "at rest: kinetic energy per particle below",
+      [](Scenario& s) -> double& { return s.protocol.rest_energy; }, 0.0, kInf, true));
+  k.push_back(real(
+      "protocol.rest_velocity", "length/time", "at rest: |piston velocity| below",
+      [](Scenario& s) -> double& { return s.protocol.rest_velocity; }, 0.0, kInf, true));
+  k.push_back(real("protocol.rest_time", "time", "at rest: both criteria hold this long",
+                   [](Scenario& s) -> double& { return s.protocol.rest_time; }));
+  k.push_back(real(
+      "solver.time_step", "time", "time step dt",
+      [](Scenario& s) -> double& { return s.time_step; }, 0.0, 1e3, true));
+  k.push_back(real(
+      "solver.tolerance", "1", "NLGS stops when sum|dR|/sum|R| < tolerance",
+      [](Scenario& s) -> double& { return s.solver.tolerance; }, 0.0, 1.0, true));
+  k.push_back(integer<int>(
+      "solver.max_sweeps", "1", "cap on sweeps per step",
+      [](Scenario& s) -> int& { return s.solver.max_sweeps; }, 1, 1e8));
+  k.push_back(boolean("solver.warm_start", "start from the last step's impulses",
+                      [](Scenario& s) -> bool& { return s.solver.warm_start; }));
+  k.push_back(choice<SweepOrder>("solver.order", "order of the contacts in a sweep",
+                                 [](Scenario& s) -> SweepOrder& { return s.solver.order; },
+                                 {{"random_each_sweep", SweepOrder::random_each_sweep},
+                                  {"random_each_step", SweepOrder::random_each_step},
+                                  {"fixed", SweepOrder::fixed}}));
+  k.push_back(real("gravity", "length/time^2", "gravity along -y (0: none)",
+                   [](Scenario& s) -> double& { return s.gravity; }));
+  k.push_back(real(
+      "output.series_interval", "time", "time between rows of series.csv",
+      [](Scenario& s) -> double& { return s.output.series_interval; }, 0.0, kInf, true));
+  k.push_back(real("output.profile_interval", "time", "time between profiles (0: none)",
+                   [](Scenario& s) -> double& { return s.output.profile_interval; }));
+  k.push_back(integer<int>(
+      "output.profile_bins", "1", "bins of the profiles along y",
+      [](Scenario& s) -> int& { return s.output.profile_bins; }, 1, 100000));
+  k.push_back(real("output.vtk_interval", "time",
+                   "time between ParaView frames (0: initial and final only)",
+                   [](Scenario& s) -> double& { return s.output.vtk_interval; }));
+  k.push_back(boolean("output.png", "pictures of the initial and final states",
+                      [](Scenario& s) -> bool& { return s.output.png; }));
+  k.push_back(integer<int>(
+      "output.checkpoint_steps", "1", "steps between checkpoints (0: none)",
+      [](Scenario& s) -> int& { return s.output.checkpoint_steps; }, 0, 1e9));
+  k.push_back(boolean("output.progress", "progress bar on a terminal",
+                      [](Scenario& s) -> bool& { return s.output.progress; }));
+  k.push_back(real(
+      "analysis.nu_max", "1", "nu_max of the V_min run for the volume excess (0: unknown)",
+      [](Scenario& s) -> double& { return s.analysis.nu_max; }, 0.0, 1.0));
+  return k;
+}
+
+}  // namespace
+
+const std::vector<ScenarioKey>& scenario_keys() {
+  static const std::vector<ScenarioKey> keys = make_keys();
+  return keys;
+}
+
+std::string describe_scenario_keys() {
+  const Scenario defaults;
+  std::string out;
+  for (const auto& k : scenario_keys()) {
+    out += "  " + k.path + " = " + k.write(defaults) + "\n      " + k.help + " [" + k.type +
+           (k.unit == "-" ? "" : ", " + k.unit) + "]\n";
+  }
+  return out;
+}
+
+}  // namespace compacta

@@ -166,6 +166,7 @@ int Run::start_fresh() {
   if (s_.output.profile_interval > 0) write_profile();
   write_vtk_frame();
   if (s_.output.png) write_picture(*world_, box_, dir_ / "initial.png");
+  write_checkpoint();  // a run killed before its first periodic checkpoint can still resume
   if (!o_.quiet) {
     std::printf("compacta %s: %zu disks, L_x = %g, initial solid fraction %.4f, z = %.3f\n",
                 version(), box_.disks.size(), world_->settings().period_x, m.nu, m.z);
@@ -201,6 +202,10 @@ int Run::loop() {
   bool running = true;
   while (running) {
     const double y_before = world_->position(box_.piston).y;
+    if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
+      const BodyId d = box_.disks.front();
+      world_->set_velocity(d, {std::nan(""), 0.0}, 0.0);  // test hook: a solver blow-up
+    }
     world_->step();
     ++st_.step;
     ++steps_this_session_;

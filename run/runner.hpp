@@ -16,6 +16,9 @@ struct RunOptions {
   bool quiet = false;     // no log lines at all (tests)
   // Tests: stop abruptly (as if killed) after this many steps, leaving the checkpoints. < 0: off.
   std::int64_t abort_after_steps = -1;
+  // Tests: poison one particle's velocity with NaN before this step, to exercise the divergence
+  // handling. < 0: off.
+  std::int64_t fault_at_step = -1;
 };
 
 // Exit status of a run.

@@ -8,9 +8,13 @@ namespace compacta {
 
 namespace {
 
+// Cell index along one axis; out-of-range and non-finite coordinates go to the edge cells
+// (a non-finite state is caught by the caller; the conversion must not be undefined).
 int clamp_cell(double coordinate, double origin, double width, int count) {
-  const int c = static_cast<int>(std::floor((coordinate - origin) / width));
-  return std::clamp(c, 0, count - 1);
+  const double c = std::floor((coordinate - origin) / width);
+  if (!(c >= 0.0)) return 0;
+  if (c >= count - 1) return count - 1;
+  return static_cast<int>(c);
 }
 
 void add_wall_pairs(const Bodies& bodies, double alert, std::vector<CandidatePair>& out) {

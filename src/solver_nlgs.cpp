@@ -9,8 +9,9 @@ namespace compacta {
 namespace {
 
 struct SweepSums {
-  double change = 0.0;  // Σ|ΔR| Δt
-  double total = 0.0;   // Σ|R| Δt
+  double change = 0.0;    // Σ|ΔR| Δt
+  double total = 0.0;     // Σ|R| Δt
+  double cohesion = 0.0;  // Σ F_c Δt over necked rows: the force scale when Σ|R| is ~0
   bool state_changed = false;
 };
 
@@ -57,6 +58,7 @@ inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
   const double torque_scale = 1.0 / c.rj;
   sums.change += std::abs(dn) + std::abs(dt) + std::abs(dr) * torque_scale;
   sums.total += std::abs(pn) + std::abs(tr.t) + std::abs(tr.r) * torque_scale;
+  sums.cohesion += c.cohesion_impulse;
   sums.state_changed |= state != c.state;
   c.pn = pn;
   c.pt = tr.t;

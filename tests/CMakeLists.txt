@@ -14,6 +14,8 @@ function(compacta_test source label)
   target_compile_definitions(${name} PRIVATE
     COMPACTA_BINARY_DIR="${PROJECT_BINARY_DIR}" COMPACTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     COMPACTA_PYTHON="/usr/bin/python3")
+  add_dependencies(${name} compacta)  # tests that run the command line need it built
+  target_compile_definitions(${name} PRIVATE COMPACTA_EXE="$<TARGET_FILE:compacta>")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ${label})
 endfunction()

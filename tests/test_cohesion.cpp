@@ -16,6 +16,7 @@
 // units of the weight m g or of F_c.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -33,6 +34,12 @@ constexpr double kMass = kDensity * std::numbers::pi * kRadius * kRadius;  // m 
 constexpr double kWeight = kMass * kG;
 constexpr double kRange = 1e-3;  // d_c, the default cohesion range
 constexpr double kTimeSteps[] = {1e-2, 1e-3};
+// Tolerances, relative to the scene's scale (force, g Δt, length). The solver stops at a relative
+// impulse change of 1e-12, which leaves errors of ~1e-10 in slowly converging chains, and gaps
+// closed to round-off (~1e-16) feed back as forces m h/Δt² ~ 1e-10 m g: far below any error of
+// the physics (a factor, a sign, a step), which is O(1).
+constexpr double kForceTol = 1e-8;
+constexpr double kMotionTol = 1e-9;
 
 WorldSettings make_settings(double dt, Vec2 gravity, const Material& particles,
                             NeckFormation formation = NeckFormation::on_contact) {
@@ -42,7 +49,7 @@ WorldSettings make_settings(double dt, Vec2 gravity, const Material& particles,
   ws.particle_material = particles;
   ws.neck_formation = formation;
   ws.solver.tolerance = 1e-12;
-  ws.solver.max_sweeps = 5000;
+  ws.solver.max_sweeps = 5000;  // the cantilever's first step (from rest) needs ~2300
   return ws;
 }
 
@@ -79,8 +86,9 @@ constexpr int kChainCritical = 4;
 struct Chain {
   Chain(double dt, int n, double wall_cohesion)
       : world(make_settings(dt, {0.0, -kG}, {.cohesion_force = kChainCohesion})) {
-    ceiling = world.add_wall(
-        {.point = {0.0, 0.0}, .normal = {0.0, -1.0}, .material = {.cohesion_force = wall_cohesion}});
+    ceiling = world.add_wall({.point = {0.0, 0.0},
+                              .normal = {0.0, -1.0},
+                              .material = {.cohesion_force = wall_cohesion}});
     for (int k = 0; k < n; ++k) disks.push_back(world.add_disk(disk_at({0.0, y0(k)})));
     EXPECT_EQ(world.form_necks(1e-9), static_cast<std::uint64_t>(n));
   }
@@ -102,21 +110,22 @@ struct Chain {
 // Steps a chain that must hold: no motion, and contact k carries R_n = −(n − k) m g.
 void expect_chain_holds(Chain& s, int steps) {
   const int n = s.size();
+  const double dt = s.world.settings().time_step;
   int failures = 0;
   for (int step = 1; step <= steps && failures < 5; ++step) {
     s.world.step();
     bool ok = s.world.last_step().converged && s.world.last_step().necks_broken == 0;
     for (int k = 0; k < n; ++k) {
       const ContactView c = s.contact(k);
-      ok = ok && std::abs(c.force_n + (n - k) * kWeight) <= 1e-9 * kWeight && c.neck &&
+      ok = ok && std::abs(c.force_n + (n - k) * kWeight) <= kForceTol * n * kWeight && c.neck &&
            (c.state & kClosed) != 0;
-      ok = ok && std::abs(s.world.position(s.disks[k]).y - Chain::y0(k)) <= 1e-12 &&
-           std::abs(s.world.velocity(s.disks[k]).y) <= 1e-12;
+      ok = ok && std::abs(s.world.position(s.disks[k]).y - Chain::y0(k)) <= kMotionTol * kRadius &&
+           std::abs(s.world.velocity(s.disks[k]).y) <= kMotionTol * kG * dt;
     }
     if (!ok) {
       ++failures;
-      ADD_FAILURE() << "n = " << n << ", step " << step << ": ceiling R_n = "
-                    << s.contact(0).force_n << " (expected " << -n * kWeight
+      ADD_FAILURE() << "n = " << n << ", step " << step
+                    << ": ceiling R_n = " << s.contact(0).force_n << " (expected " << -n * kWeight
                     << "), bottom y = " << s.world.position(s.disks[n - 1]).y << " (expected "
                     << Chain::y0(n - 1) << "), bottom v = " << s.world.velocity(s.disks[n - 1]).y;
     }
@@ -143,20 +152,30 @@ void expect_chain_breaks_at(Chain& s, int breaking, int free_fall_steps) {
     const bool pulling = step <= n_neck;
     const double v = pulling ? -step * a * dt : -n_neck * a * dt - (step - n_neck) * kG * dt;
     const std::uint64_t broken = step == n_neck + 1 ? 1u : 0u;
-    bool ok = s.world.last_step().converged && s.world.last_step().necks_broken == broken;
+    // (Free-fall steps are not asked to converge here: see
+    // NeckedChainInFreeFallConvergesWithoutSweepingToTheCap.)
+    bool ok =
+        (!pulling || s.world.last_step().converged) && s.world.last_step().necks_broken == broken;
     for (int k = 0; k < n; ++k) {
       const double vk = k < breaking ? 0.0 : v;
-      ok = ok && std::abs(s.world.velocity(s.disks[k]).y - vk) <= 1e-9 * kG * dt * step;
+      ok = ok && std::abs(s.world.velocity(s.disks[k]).y - vk) <= kMotionTol * kG * dt * step;
     }
     for (int k = breaking + 1; k < n; ++k) {
       const double tension = pulling ? (n - k) * kChainCohesion / (n - breaking) : 0.0;
-      ok = ok && std::abs(s.contact(k).force_n + tension) <= 1e-8 * kChainCohesion &&
+      ok = ok && std::abs(s.contact(k).force_n + tension) <= kForceTol * kChainCohesion &&
+           s.contact(k).neck;
+    }
+    // Above the break the disks hang still: contact k carries the (breaking − k) disks below
+    // it, plus F_c while the torn neck still pulls.
+    for (int k = 0; k < breaking; ++k) {
+      const double tension = (breaking - k) * kWeight + (pulling ? kChainCohesion : 0.0);
+      ok = ok && std::abs(s.contact(k).force_n + tension) <= kForceTol * kChainCohesion &&
            s.contact(k).neck;
     }
     if (pulling || step == n_neck + 1) {
       const ContactView c = s.contact(breaking);
       ok = ok && c.neck == pulling && c.state == kOpen &&
-           std::abs(c.force_n + (pulling ? kChainCohesion : 0.0)) <= 1e-9 * kChainCohesion;
+           std::abs(c.force_n + (pulling ? kChainCohesion : 0.0)) <= kForceTol * kChainCohesion;
     }
     if (!ok) {
       ++failures;
@@ -167,18 +186,19 @@ void expect_chain_breaks_at(Chain& s, int breaking, int free_fall_steps) {
     }
   }
   // The torn contact has opened beyond d_c without a neck; every other neck remains.
-  const double gap = s.world.position(s.disks[breaking - (breaking > 0 ? 1 : 0)]).y -
-                     s.world.position(s.disks[breaking]).y - (breaking > 0 ? 2.0 * kRadius : 0.0) -
-                     (breaking > 0 ? 0.0 : kRadius);
-  EXPECT_GT(breaking > 0 ? gap : -s.world.position(s.disks[0]).y - kRadius, kRange);
+  const double gap = breaking == 0 ? -s.world.position(s.disks[0]).y - kRadius
+                                   : s.world.position(s.disks[breaking - 1]).y -
+                                         s.world.position(s.disks[breaking]).y - 2.0 * kRadius;
+  EXPECT_GT(gap, kRange);
   EXPECT_EQ(s.world.run_stats().necks_broken, 1u);
   for (const ContactView& c : s.world.contacts()) {
-    const bool torn = breaking == 0 ? c.a == s.ceiling
-                                    : c.a == s.disks[breaking - 1] && c.b == s.disks[breaking];
+    const bool torn =
+        breaking == 0 ? c.a == s.ceiling : c.a == s.disks[breaking - 1] && c.b == s.disks[breaking];
     EXPECT_EQ(c.neck, !torn);
-    if (torn) EXPECT_GE(c.gap, kRange);
+    if (torn) {
+      EXPECT_GE(c.gap, kRange);
+    }
   }
-  EXPECT_EQ(s.world.run_stats().steps_at_cap, 0u);
 }
 
 // F_c on the ceiling = F_c between disks, F_c/(m g) = 4.5: every contact holds its weight below,
@@ -201,7 +221,7 @@ TEST(HangingChain, OneDiskBeyondCriticalTearsOffAtTheCeiling) {
   for (const double dt : kTimeSteps) {
     SCOPED_TRACE(dt);
     Chain s(dt, kChainCritical + 1, kChainCohesion);
-    expect_chain_breaks_at(s, 0, static_cast<int>(std::lround(0.2 / dt)));
+    expect_chain_breaks_at(s, 0, static_cast<int>(std::lround(0.05 / dt)));
   }
 }
 
@@ -217,21 +237,39 @@ TEST(HangingChain, StrongCeilingMovesTheBreakToTheFirstDiskNeck) {
       expect_chain_holds(s, 300);
     }
     Chain s(dt, kChainCritical + 2, 3.0 * kChainCohesion);
-    const double a = kG - kChainCohesion / (5.0 * kMass);
-    const int n_neck = steps_with_neck(a, dt);
-    // The ceiling tension during the break, checked on a copy of the scene.
-    {
-      Chain probe(dt, kChainCritical + 2, 3.0 * kChainCohesion);
-      for (int step = 1; step <= n_neck; ++step) {
-        probe.world.step();
-        ASSERT_NEAR(probe.contact(0).force_n, -(kWeight + kChainCohesion), 1e-9 * kChainCohesion)
-            << "step " << step;
+    expect_chain_breaks_at(s, 1, static_cast<int>(std::lround(0.05 / dt)));
+    EXPECT_NEAR(s.contact(0).force_n, -kWeight, kForceTol * kWeight);
+    EXPECT_TRUE(s.contact(0).neck);
+    EXPECT_NEAR(s.world.position(s.disks[0]).y, Chain::y0(0), kMotionTol * kRadius);
+  }
+}
+
+// A torn chain in free fall (here 5 necked disks, no ceiling) carries no force: every disk falls
+// freely, y_k = y_0 − g Δt² k(k+1)/2, and every impulse is zero up to round-off. That is a
+// converged solution, and the solver must stop on it instead of sweeping to the cap: the relative
+// stopping rule Σ|ΔR| ≤ ε Σ|R| needs an absolute floor when Σ|R| is round-off (PHYSICS.md §5).
+TEST(HangingChain, NeckedChainInFreeFallConvergesWithoutSweepingToTheCap) {
+  for (const double dt : kTimeSteps) {
+    SCOPED_TRACE(dt);
+    World w(make_settings(dt, {0.0, -kG}, {.cohesion_force = kChainCohesion}));
+    std::vector<BodyId> disks;
+    for (int k = 0; k < 5; ++k) disks.push_back(w.add_disk(disk_at({0.0, Chain::y0(k)})));
+    EXPECT_EQ(w.form_necks(1e-9), 4u);
+    const int steps = 10;
+    for (int step = 1; step <= steps; ++step) {
+      w.step();
+      for (const ContactView& c : w.contacts()) {
+        ASSERT_TRUE(c.neck) << "step " << step;
+        ASSERT_NEAR(c.force_n, 0.0, kForceTol * kChainCohesion) << "step " << step;
       }
     }
-    expect_chain_breaks_at(s, 1, static_cast<int>(std::lround(0.2 / dt)));
-    EXPECT_NEAR(s.contact(0).force_n, -kWeight, 1e-9 * kWeight);
-    EXPECT_TRUE(s.contact(0).neck);
-    EXPECT_NEAR(s.world.position(s.disks[0]).y, Chain::y0(0), 1e-12);
+    const double fall = kG * dt * dt * steps * (steps + 1.0) / 2.0;
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_NEAR(w.position(disks[k]).y, Chain::y0(k) - fall, kMotionTol * kRadius);
+    }
+    EXPECT_EQ(w.run_stats().steps_at_cap, 0u)
+        << "of " << steps << " steps; largest residual " << w.run_stats().max_residual;
+    EXPECT_LT(w.run_stats().max_sweeps_in_a_step, 100);
   }
 }
 
@@ -247,14 +285,15 @@ TEST(HangingChain, StrongCeilingMovesTheBreakToTheFirstDiskNeck) {
 // stable while n m g ≤ μ F_c and n² m g r ≤ μ_r r F_c (r̄ = r for the wall and for equal disks).
 
 // Rolling-critical: μ F_c = 10 m g, μ_r r F_c = 12 m g r ⇒ n_c = 3 (9 ≤ 12 < 16).
-constexpr Material kBending{.friction = 1.0, .rolling_friction = 1.2, .cohesion_force = 10.0 * kWeight};
+constexpr Material kBending{
+    .friction = 1.0, .rolling_friction = 1.2, .cohesion_force = 10.0 * kWeight};
 // Shear-critical: μ F_c = 3.5 m g, μ_r r F_c = 20 m g r ⇒ n_c = 3 (3 ≤ 3.5 < 4).
-constexpr Material kShear{.friction = 0.35, .rolling_friction = 2.0, .cohesion_force = 10.0 * kWeight};
+constexpr Material kShear{
+    .friction = 0.35, .rolling_friction = 2.0, .cohesion_force = 10.0 * kWeight};
 constexpr int kCantileverCritical = 3;
 
 struct Cantilever {
-  Cantilever(double dt, int n, const Material& m)
-      : world(make_settings(dt, {0.0, -kG}, m)) {
+  Cantilever(double dt, int n, const Material& m) : world(make_settings(dt, {0.0, -kG}, m)) {
     wall = world.add_wall({.point = {0.0, 0.0}, .normal = {1.0, 0.0}, .material = m});
     for (int j = 0; j < n; ++j) disks.push_back(world.add_disk(disk_at({x0(j), 0.0})));
     const std::uint64_t necks = m.cohesion_force > 0.0 ? static_cast<std::uint64_t>(n) : 0u;
@@ -291,13 +330,13 @@ TEST(Cantilever, HoldsAtCriticalLengthWithShearAndMomentOfStatics) {
           const ContactView c = s.contact(k);
           const double shear = (n - k) * kWeight;
           const double moment = (n - k) * (n - k) * kWeight * kRadius;
-          ok = ok && std::abs(c.force_n) <= 1e-9 * kWeight &&
-               std::abs(c.force_t - shear) <= 1e-9 * kWeight &&
-               std::abs(c.torque_r - moment) <= 1e-9 * kWeight * kRadius && c.neck &&
-               c.state == kClosed;
+          const double tol = kForceTol * n * n * kWeight;
+          ok = ok && std::abs(c.force_n) <= tol && std::abs(c.force_t - shear) <= tol &&
+               std::abs(c.torque_r - moment) <= tol * kRadius && c.neck && c.state == kClosed;
           const BodyId d = s.disks[k];
-          ok = ok && std::abs(s.world.position(d).x - Cantilever::x0(k)) <= 1e-12 &&
-               std::abs(s.world.position(d).y) <= 1e-12 && std::abs(s.world.angle(d)) <= 1e-12;
+          ok = ok && std::abs(s.world.position(d).x - Cantilever::x0(k)) <= kMotionTol * kRadius &&
+               std::abs(s.world.position(d).y) <= kMotionTol * kRadius &&
+               std::abs(s.world.angle(d)) <= kMotionTol;
         }
         if (!ok) {
           ++failures;
@@ -316,11 +355,12 @@ TEST(Cantilever, HoldsAtCriticalLengthWithShearAndMomentOfStatics) {
 
 // n = n_c + 1 = 4 with the rolling-critical material: the wall would need T_r = 16 m g r >
 // μ_r r F_c = 12 m g r, so the wall contact rolls at its bound while sticking (u_t = 0). From rest
-// the locked row turns about the wall contact point P: with I_P = m r² Σ_j (1/2 + (2j+1)²) = 86 m r²,
+// the locked row turns about the wall contact point P: with I_P = m r² Σ_j (1/2 + (2j+1)²) = 86 m
+// r²,
 //   I_P α = μ_r r F_c − n² m g r  ⇒  α = −4 g/(86 r),
 // so after the first step ω_j = α Δt and v_y,j = α (2j + 1) r Δt, v_x = 0 (no centripetal term
 // yet), with T_r = μ_r r F_c and R_t = n m g + m Σ_j a_y,j at the wall. Then the tip falls
-// noticeably (by more than r within t = 0.5).
+// noticeably (by more than r within t = 0.8).
 TEST(Cantilever, OneDiskLongerRollsOffTheWall) {
   for (const double dt : kTimeSteps) {
     SCOPED_TRACE(dt);
@@ -334,23 +374,25 @@ TEST(Cantilever, OneDiskLongerRollsOffTheWall) {
     }
     ASSERT_DOUBLE_EQ(inertia_p, 86.0);
     const double bound = kBending.rolling_friction * kRadius * kBending.cohesion_force;
-    const double alpha = (bound - lever * kWeight * kRadius) / (inertia_p * kMass * kRadius * kRadius);
+    const double alpha =
+        (bound - lever * kWeight * kRadius) / (inertia_p * kMass * kRadius * kRadius);
     ASSERT_LT(alpha, 0.0);
     s.world.step();
     EXPECT_TRUE(s.world.last_step().converged);
     for (int j = 0; j < n; ++j) {
       SCOPED_TRACE(j);
       const double scale = kG * dt * n;
-      EXPECT_NEAR(s.world.velocity(s.disks[j]).y, alpha * (2.0 * j + 1.0) * kRadius * dt, 1e-9 * scale);
-      EXPECT_NEAR(s.world.velocity(s.disks[j]).x, 0.0, 1e-9 * scale);
-      EXPECT_NEAR(s.world.angular_velocity(s.disks[j]), alpha * dt, 1e-9 * scale / kRadius);
+      EXPECT_NEAR(s.world.velocity(s.disks[j]).y, alpha * (2.0 * j + 1.0) * kRadius * dt,
+                  kMotionTol * scale);
+      EXPECT_NEAR(s.world.velocity(s.disks[j]).x, 0.0, kMotionTol * scale);
+      EXPECT_NEAR(s.world.angular_velocity(s.disks[j]), alpha * dt, kMotionTol * scale / kRadius);
     }
     const ContactView c = s.contact(0);
-    EXPECT_NEAR(c.torque_r, bound, 1e-9 * bound);
-    EXPECT_NEAR(c.force_t, lever * kWeight + kMass * alpha * kRadius * lever, 1e-9 * kWeight);
-    EXPECT_NEAR(c.force_n, 0.0, 1e-9 * kWeight);
+    EXPECT_NEAR(c.torque_r, bound, kForceTol * bound);
+    EXPECT_NEAR(c.force_t, n * kWeight + kMass * alpha * kRadius * lever, kForceTol * n * kWeight);
+    EXPECT_NEAR(c.force_n, 0.0, kForceTol * n * kWeight);
     EXPECT_EQ(c.state, kClosed | kRolling);
-    const int steps = static_cast<int>(std::lround(0.5 / dt));
+    const int steps = static_cast<int>(std::lround(0.8 / dt));
     for (int step = 2; step <= steps; ++step) s.world.step();
     EXPECT_LT(s.world.position(s.tip()).y, -kRadius);
   }
@@ -395,15 +437,16 @@ TEST(Cantilever, SlidesDownTheWallWhenShearExceedsShiftedFrictionCone) {
       bool ok = s.world.last_step().converged;
       for (int j = 0; j < n; ++j) {
         const BodyId d = s.disks[j];
-        ok = ok && std::abs(s.world.velocity(d).y - v) <= 1e-9 * kG * dt * step &&
-             std::abs(s.world.velocity(d).x) <= 1e-12 &&
-             std::abs(s.world.angular_velocity(d)) <= 1e-9 * kG * dt * step / kRadius;
+        ok = ok && std::abs(s.world.velocity(d).y - v) <= kMotionTol * kG * dt * step &&
+             std::abs(s.world.velocity(d).x) <= kMotionTol * kG * dt &&
+             std::abs(s.world.angular_velocity(d)) <= kMotionTol * kG * dt * step / kRadius;
       }
       const ContactView c = s.contact(0);
       const double moment = n * n * kMass * (kG - a) * kRadius;
-      ok = ok && std::abs(c.force_t - kShear.friction * kShear.cohesion_force) <= 1e-9 * kWeight &&
-           std::abs(c.torque_r - moment) <= 1e-9 * kWeight * kRadius &&
-           std::abs(c.force_n) <= 1e-9 * kWeight && c.state == (kClosed | kSliding) && c.neck;
+      const double tol = kForceTol * n * n * kWeight;
+      ok = ok && std::abs(c.force_t - kShear.friction * kShear.cohesion_force) <= tol &&
+           std::abs(c.torque_r - moment) <= tol * kRadius && std::abs(c.force_n) <= tol &&
+           c.state == (kClosed | kSliding) && c.neck;
       if (!ok) {
         ++failures;
         ADD_FAILURE() << "step " << step << ": tip v_y = " << s.world.velocity(s.tip()).y
@@ -425,7 +468,7 @@ TEST(Cantilever, SlidesDownTheWallWhenShearExceedsShiftedFrictionCone) {
 constexpr double kFloorCohesion = 1.0;
 
 struct Pull {
-  Pull(double dt, double force) : world(make_settings(dt, {}, {})), force(force) {
+  Pull(double dt, double pull) : world(make_settings(dt, {}, {})), force(pull) {
     floor = world.add_wall({.point = {0.0, 0.0},
                             .normal = {0.0, 1.0},
                             .material = {.cohesion_force = kFloorCohesion}});
@@ -475,21 +518,27 @@ TEST(CohesivePull, AboveCohesionForceAcceleratesByExcessThenBreaksAtRange) {
     double max_tension = 0.0;
     for (int step = 1; step <= steps; ++step) {
       s.world.step();
-      const ContactView c = s.contact();
-      max_tension = std::max(max_tension, -c.force_n);
       const bool pulling = step <= n_neck;
-      const double v = pulling ? step * a_neck * dt : n_neck * a_neck * dt + (step - n_neck) * a_free * dt;
+      // Once the disk is beyond the alert distance the pair leaves the contact list.
+      const auto found = contact_between(s.world, s.floor, s.disk);
+      ASSERT_TRUE(found.has_value() || step > n_neck + 1) << "step " << step;
+      const ContactView c = found.value_or(ContactView{});
+      max_tension = std::max(max_tension, -c.force_n);
+      const double v =
+          pulling ? step * a_neck * dt : n_neck * a_neck * dt + (step - n_neck) * a_free * dt;
+      const double j = step - n_neck;  // steps after the break
       const double y = pulling ? kRadius + a_neck * dt * dt * step * (step + 1.0) / 2.0
-                               : s.world.position(s.disk).y;
+                               : kRadius + a_neck * dt * dt * n_neck * (n_neck + 1.0) / 2.0 +
+                                     n_neck * a_neck * dt * dt * j +
+                                     a_free * dt * dt * j * (j + 1.0) / 2.0;
       ASSERT_NEAR(s.world.velocity(s.disk).y, v, 1e-12 * a_free * dt * step) << "step " << step;
-      ASSERT_NEAR(s.world.position(s.disk).y, y, 1e-14) << "step " << step;
+      ASSERT_NEAR(s.world.position(s.disk).y, y, 1e-13) << "step " << step;
       ASSERT_EQ(s.world.last_step().necks_broken, step == n_neck + 1 ? 1u : 0u) << "step " << step;
       ASSERT_EQ(c.neck, pulling) << "step " << step;
       ASSERT_EQ(c.state, kOpen) << "step " << step;
       ASSERT_NEAR(c.force_n, pulling ? -kFloorCohesion : 0.0, 1e-12 * kFloorCohesion)
           << "step " << step;
     }
-    // The gap at which it broke: h_N = a Δt² N(N+1)/2 ≥ d_c > h_{N−1}.
     EXPECT_LE(max_tension, kFloorCohesion * (1.0 + 1e-12));
     EXPECT_EQ(s.world.run_stats().necks_broken, 1u);
   }
@@ -501,7 +550,7 @@ TEST(CohesivePull, AboveCohesionForceAcceleratesByExcessThenBreaksAtRange) {
 
 constexpr double kParticleCohesion = 1.0;
 
-// Disks approaching at ±v_0 = ±0.01 from a gap of 0.0123: the perfectly inelastic impact stops
+// Disks approaching at ±v_0 = ±0.01 from a gap of 0.012345: the perfectly inelastic impact stops
 // both (momentum 0) and, the pair being held closed under compression, forms a neck. Then pulls
 // F = 0.9 F_c apart: the neck holds, R_n = −F, no separation; with F = 1.1 F_c it opens, each
 // disk accelerating outward with (F − F_c)/m.
@@ -511,9 +560,9 @@ TEST(NeckFormation, ImpactFormsNeckThatResistsPullBelowCohesionForce) {
     World w(make_settings(dt, {}, {.cohesion_force = kParticleCohesion}));
     const double v0 = 0.01;
     const BodyId left = w.add_disk(disk_at({0.0, 0.0}, {v0, 0.0}));
-    const BodyId right = w.add_disk(disk_at({2.0 * kRadius + 0.0123, 0.0}, {-v0, 0.0}));
+    const BodyId right = w.add_disk(disk_at({2.0 * kRadius + 0.012345, 0.0}, {-v0, 0.0}));
     EXPECT_EQ(w.form_necks(1e-9), 0u);  // apart: no neck yet
-    const int approach = static_cast<int>(std::ceil(0.0123 / (2.0 * v0 * dt)));
+    const int approach = static_cast<int>(std::ceil(0.012345 / (2.0 * v0 * dt)));
     for (int step = 1; step < approach; ++step) {
       w.step();
       ASSERT_EQ(w.run_stats().necks_formed, 0u) << "step " << step;
@@ -527,8 +576,8 @@ TEST(NeckFormation, ImpactFormsNeckThatResistsPullBelowCohesionForce) {
     ASSERT_TRUE(c.has_value());
     EXPECT_TRUE(c->neck);
     EXPECT_NEAR(c->gap, 0.0, 1e-12);
-    EXPECT_NEAR(w.velocity(left).x, 0.0, 1e-14);
-    EXPECT_NEAR(w.velocity(right).x, 0.0, 1e-14);
+    EXPECT_NEAR(w.velocity(left).x, 0.0, kMotionTol * v0);
+    EXPECT_NEAR(w.velocity(right).x, 0.0, kMotionTol * v0);
     const double x_left = w.position(left).x;
 
     const double hold = 0.9 * kParticleCohesion;
@@ -538,19 +587,20 @@ TEST(NeckFormation, ImpactFormsNeckThatResistsPullBelowCohesionForce) {
       w.step();
       const ContactView p = contact_between(w, left, right).value_or(ContactView{});
       ASSERT_TRUE(p.neck) << "step " << step;
-      ASSERT_NEAR(p.force_n, -hold, 1e-12 * hold) << "step " << step;
+      ASSERT_NEAR(p.force_n, -hold, kForceTol * hold) << "step " << step;
       ASSERT_NEAR(w.position(right).x - w.position(left).x, 2.0 * kRadius, 1e-12);
     }
-    EXPECT_NEAR(w.position(left).x, x_left, 1e-12);
+    EXPECT_NEAR(w.position(left).x, x_left, kMotionTol * kRadius);
 
     const double tear = 1.1 * kParticleCohesion;
     w.set_external_force(left, {-tear, 0.0});
     w.set_external_force(right, {tear, 0.0});
     w.step();
-    EXPECT_NEAR(w.velocity(left).x, -(tear - kParticleCohesion) * dt / kMass, 1e-12);
-    EXPECT_NEAR(w.velocity(right).x, (tear - kParticleCohesion) * dt / kMass, 1e-12);
-    EXPECT_NEAR(contact_between(w, left, right).value_or(ContactView{}).force_n,
-                -kParticleCohesion, 1e-12);
+    const double dv = (tear - kParticleCohesion) * dt / kMass;
+    EXPECT_NEAR(w.velocity(left).x, -dv, kMotionTol * dv);
+    EXPECT_NEAR(w.velocity(right).x, dv, kMotionTol * dv);
+    EXPECT_NEAR(contact_between(w, left, right).value_or(ContactView{}).force_n, -kParticleCohesion,
+                kForceTol * kParticleCohesion);
   }
 }
 

@@ -26,7 +26,12 @@ Packing make_initial_packing(const Scenario& s) {
                                 .seed = s.seed});
     }
     case PackingKind::fractal:
-      return fractal_packing({.levels = p.fractal_levels, .radius = p.radius});
+      return fractal_packing({.levels = p.fractal_levels,
+                              .generator_side = p.fractal_generator,
+                              .base_block = p.fractal_base_block,
+                              .radius = p.radius,
+                              .tiles_x = p.fractal_tiles_x,
+                              .tiles_y = p.fractal_tiles_y});
     case PackingKind::file:
       return read_packing_csv(std::filesystem::path(s.source_dir) / p.file);
   }

@@ -24,10 +24,10 @@ struct RunOptions {
 // Exit status of a run.
 enum RunStatus : int {
   kRunOk = 0,
-  kRunFailed = 1,      // I/O or internal error
-  kRunBadInput = 2,    // bad scenario, existing output folder
-  kRunDiverged = 3,    // NaN or diverging solver: stopped, last good checkpoint kept
-  kRunAborted = 4,     // abort_after_steps reached (tests)
+  kRunFailed = 1,    // I/O or internal error
+  kRunBadInput = 2,  // bad scenario, existing output folder
+  kRunDiverged = 3,  // NaN or diverging solver: stopped, last good checkpoint kept
+  kRunAborted = 4,   // abort_after_steps reached (tests)
 };
 
 // Runs a scenario into options.out_dir (which must not exist or be empty).

@@ -20,7 +20,11 @@ struct PackingSpec {
   double radius = 1.0;            // r [length]
   double density = 1.0;           // ρ [mass/length²]
   double capture_distance = 0.0;  // r_capt of the ballistic deposit [length]
-  int fractal_levels = 3;         // recursion depth of the fractal packing [1]
+  int fractal_levels = 3;         // recursion depth k of the fractal packing [1]
+  int fractal_generator = 3;      // g: sub-blocks per side of a level (3: Sierpinski carpet) [1]
+  int fractal_base_block = 1;     // b₀: side of the solid level-0 block [disks]
+  int fractal_tiles_x = 1;        // level-k blocks side by side [1]
+  int fractal_tiles_y = 1;        // level-k blocks stacked [1]
   std::string file;               // CSV packing (kind = file), relative to the scenario file
 };
 

@@ -169,8 +169,21 @@ std::vector<ScenarioKey> make_keys() {
                    "capture distance r_capt of the ballistic deposit (looser deposits)",
                    [](Scenario& s) -> double& { return s.packing.capture_distance; }));
   k.push_back(integer<int>(
-      "packing.fractal_levels", "1", "recursion depth of the fractal packing",
-      [](Scenario& s) -> int& { return s.packing.fractal_levels; }, 1, 8));
+      "packing.fractal_levels", "1", "recursion depth k of the fractal packing (docs/packings.md)",
+      [](Scenario& s) -> int& { return s.packing.fractal_levels; }, 0, 6));
+  k.push_back(integer<int>(
+      "packing.fractal_generator", "1",
+      "fractal: sub-blocks per side of a level, g (3: Sierpinski carpet)",
+      [](Scenario& s) -> int& { return s.packing.fractal_generator; }, 3, 16));
+  k.push_back(integer<int>(
+      "packing.fractal_base_block", "disks", "fractal: side b0 of the solid level-0 block",
+      [](Scenario& s) -> int& { return s.packing.fractal_base_block; }, 1, 64));
+  k.push_back(integer<int>(
+      "packing.fractal_tiles_x", "1", "fractal: level-k blocks side by side",
+      [](Scenario& s) -> int& { return s.packing.fractal_tiles_x; }, 1, 64));
+  k.push_back(integer<int>(
+      "packing.fractal_tiles_y", "1", "fractal: level-k blocks stacked",
+      [](Scenario& s) -> int& { return s.packing.fractal_tiles_y; }, 1, 64));
   k.push_back(text("packing.file", "CSV packing for kind = \"file\" (relative to the scenario)",
                    [](Scenario& s) -> std::string& { return s.packing.file; }));
   material_keys(k, "particles", [](Scenario& s) -> Material& { return s.particles; });

@@ -2,5 +2,7 @@
 #include "version.hpp"
 
 namespace compacta {
-const char* version() { return "0.1.0"; }
+const char* version() {
+  return "0.1.0";
+}
 }  // namespace compacta

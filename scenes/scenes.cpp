@@ -4,28 +4,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "rng.hpp"
+#include "packings.hpp"
 
 namespace compacta::scenes {
 
 std::vector<Vec2> ballistic_deposit(const BallisticDepositSettings& s) {
-  Rng rng(s.seed);
-  std::vector<Vec2> centres;
-  centres.reserve(static_cast<std::size_t>(s.count));
-  const double contact = 2.0 * s.radius;
-  const double L = s.period_x;
-  for (int k = 0; k < s.count; ++k) {
-    const double x = rng.uniform(0.0, L);
-    double y = s.radius;  // resting on the floor
-    for (const Vec2 c : centres) {
-      double dx = c.x - x;
-      dx -= L * std::round(dx / L);
-      if (std::abs(dx) >= contact) continue;
-      y = std::max(y, c.y + std::sqrt(contact * contact - dx * dx));
-    }
-    centres.push_back({x, y});
-  }
-  return centres;
+  return compacta::ballistic_deposit(
+             {.count = s.count, .radius = s.radius, .period_x = s.period_x, .seed = s.seed})
+      .centres;
 }
 
 CompactionBox make_compaction_box(World& world, const std::vector<Vec2>& centres,

@@ -8,9 +8,9 @@
 
 namespace compacta::scenes {
 
-// Ballistic deposit (PHYSICS.md §6; Vold 1959): equal disks fall one at a time along vertical
-// lines at seeded uniform random x in a periodic box [0, L_x) and stick where they first touch a
-// deposited disk (periodic images included) or the floor y = 0.
+// Ballistic deposit (PHYSICS.md §6; Vold 1959), packings.hpp: equal disks fall one at a time
+// along vertical lines at seeded uniform random x in a periodic box [0, L_x) and stick where they
+// first touch a deposited disk (periodic images included) or the floor y = 0.
 struct BallisticDepositSettings {
   int count = 400;         // N [1]
   double radius = 1.0;     // r [length]

@@ -44,35 +44,45 @@ struct TangentialSolution {
 //   |x_k| < B_k ⇒ g_k = 0,  x_k = +B_k ⇒ g_k ≤ 0,  x_k = −B_k ⇒ g_k ≥ 0.
 inline TangentialSolution solve_tangential(double wtt, double wtr, double wrr, double bt_free,
                                            double br_free, double bt, double br) {
+  TangentialSolution s;
   // Both free: x = −W⁻¹ b.
   const double det = wtt * wrr - wtr * wtr;
   const double xt = (-wrr * bt_free + wtr * br_free) / det;
   const double xr = (wtr * bt_free - wtt * br_free) / det;
-  if (std::abs(xt) <= bt && std::abs(xr) <= br) return {xt, xr, 0};
-  // One coordinate on a bound, the other minimising along it (clamped): the minimiser is the
-  // first such candidate whose bound coordinate satisfies its sign condition.
-  for (int k = 0; k < 2; ++k) {
-    for (const double side : {1.0, -1.0}) {
-      TangentialSolution s;
-      double g;
-      if (k == 0) {
-        s.t = side * bt;
-        const double free_r = -(br_free + wtr * s.t) / wrr;
-        s.r = std::clamp(free_r, -br, br);
-        g = bt_free + wtt * s.t + wtr * s.r;
-        s.state = static_cast<std::uint8_t>(kSliding | (free_r != s.r ? kRolling : 0));
-      } else {
-        s.r = side * br;
-        const double free_t = -(bt_free + wtr * s.r) / wtt;
-        s.t = std::clamp(free_t, -bt, bt);
-        g = br_free + wrr * s.r + wtr * s.t;
-        s.state = static_cast<std::uint8_t>(kRolling | (free_t != s.t ? kSliding : 0));
+  if (std::abs(xt) <= bt && std::abs(xr) <= br) {
+    s = {xt, xr, 0};
+  } else {
+    // One coordinate on a bound, the other minimising along it (clamped): the minimiser is the
+    // first such candidate whose bound coordinate satisfies its sign condition. (For SPD W one
+    // always does; the projection of the free minimiser is only a guard.)
+    s = {std::clamp(xt, -bt, bt), std::clamp(xr, -br, br), 0};
+    bool found = false;
+    for (int k = 0; k < 2 && !found; ++k) {
+      for (const double side : {1.0, -1.0}) {
+        TangentialSolution c;
+        double g;
+        if (k == 0) {
+          c.t = side * bt;
+          c.r = std::clamp(-(br_free + wtr * c.t) / wrr, -br, br);
+          g = bt_free + wtt * c.t + wtr * c.r;
+        } else {
+          c.r = side * br;
+          c.t = std::clamp(-(bt_free + wtr * c.r) / wtt, -bt, bt);
+          g = br_free + wrr * c.r + wtr * c.t;
+        }
+        if (side * g <= 0.0) {
+          s = c;
+          found = true;
+          break;
+        }
       }
-      if (side * g <= 0.0) return s;
     }
   }
-  // Unreachable for SPD W (one candidate always satisfies the conditions); keep the projection.
-  return {std::clamp(xt, -bt, bt), std::clamp(xr, -br, br), kSliding | kRolling};
+  // The state follows from the values alone, so that round-off in the free velocities cannot
+  // flip it; a zero bound (no friction, no rolling friction) is never reported as active.
+  s.state = static_cast<std::uint8_t>((bt > 0.0 && std::abs(s.t) >= bt ? kSliding : 0) |
+                                      (br > 0.0 && std::abs(s.r) >= br ? kRolling : 0));
+  return s;
 }
 
 }  // namespace compacta

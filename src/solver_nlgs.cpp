@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace compacta {
@@ -12,12 +13,15 @@ struct SweepSums {
   double change = 0.0;    // Σ|ΔR| Δt
   double total = 0.0;     // Σ|R| Δt
   double cohesion = 0.0;  // Σ F_c Δt over necked rows: the force scale when Σ|R| is ~0
+  double roundoff = 0.0;  // Σ (speed scale)/W_nn: impulses below ε_mach times it are round-off
   bool state_changed = false;
 };
 
 // One Gauss–Seidel update of contact c (contact_law.hpp).
+// A change of state counts against convergence only where the contact carries a force above
+// `negligible` (R̂_n Δt): at zero force, round-off decides between open and closed.
 inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
-                           std::span<const BodyMass> mass, SweepSums& sums) {
+                           std::span<const BodyMass> mass, double negligible, SweepSums& sums) {
   BodyVelocity& bi = vel[c.i];
   BodyVelocity& bj = vel[c.j];
   const BodyMass& mi = mass[c.i];
@@ -59,7 +63,11 @@ inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
   sums.change += std::abs(dn) + std::abs(dt) + std::abs(dr) * torque_scale;
   sums.total += std::abs(pn) + std::abs(tr.t) + std::abs(tr.r) * torque_scale;
   sums.cohesion += c.cohesion_impulse;
-  sums.state_changed |= state != c.state;
+  sums.roundoff += (std::abs(bi.v.x) + std::abs(bi.v.y) + std::abs(bj.v.x) + std::abs(bj.v.y) +
+                    c.ri * std::abs(bi.w) + c.rj * std::abs(bj.w) + std::abs(c.un_target)) /
+                   c.w_nn;
+  const double phat_old = c.pn + c.cohesion_impulse;
+  sums.state_changed |= state != c.state && std::max(phat, phat_old) > negligible;
   c.pn = pn;
   c.pt = tr.t;
   c.pr = tr.r;
@@ -78,14 +86,23 @@ SolveStats solve_nlgs(SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
   if (s.order == SweepOrder::random_each_step) ctx.rng.shuffle(std::span(order));
   stats.converged = false;
+  double negligible = 0.0;  // every state change counts in the first sweep
   while (stats.sweeps < s.max_sweeps) {
     if (s.order == SweepOrder::random_each_sweep) ctx.rng.shuffle(std::span(order));
     SweepSums sums;
-    for (const auto k : order) update_contact(ctx.rows[k], ctx.velocity, ctx.mass, sums);
+    for (const auto k : order) {
+      update_contact(ctx.rows[k], ctx.velocity, ctx.mass, negligible, sums);
+    }
     ++stats.sweeps;
-    stats.residual = sums.total > 0.0 ? sums.change / sums.total : 0.0;
-    const bool small =
-        sums.total > 0.0 ? sums.change <= s.tolerance * sums.total : sums.change == 0.0;
+    // Relative to Σ|R|, or to the cohesive force scale where necks carry (almost) no force, as
+    // in a necked cluster in free flight. Bodies moving on together after an impact carry
+    // impulses of round-off size only, which a relative rule never settles: changes below
+    // 64 ε_mach Σ (speed/W_nn), the resolution of the impulses, count as none.
+    const double scale = std::max(sums.total, sums.cohesion);
+    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
+    const double floor = 64.0 * std::numeric_limits<double>::epsilon() * sums.roundoff;
+    const bool small = sums.change <= s.tolerance * scale + floor;
+    negligible = s.tolerance * scale / m;
     if (stats.sweeps >= s.min_sweeps && small && !sums.state_changed) {
       stats.converged = true;
       break;

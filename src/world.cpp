@@ -157,9 +157,13 @@ std::vector<ContactView> World::contacts() const {
     v.a = {r.i};
     v.b = {r.j};
     v.normal = r.n;
-    Vec2 xj = bodies_.pose[r.j].x;
-    xj.x += c.shift_x;
-    v.point = xj - (r.rj + 0.5 * c.gap) * r.n;
+    // Midway across the gap, measured from body a's centre (in a's periodic frame); for a wall
+    // contact from the disk. Positions are those after the step, the frame that of the step.
+    if (bodies_.is_disk(r.i)) {
+      v.point = bodies_.pose[r.i].x + (r.ri + 0.5 * c.gap) * r.n;
+    } else {
+      v.point = bodies_.pose[r.j].x - (r.rj + 0.5 * c.gap) * r.n;
+    }
     v.gap = c.gap;
     v.force_n = c.force_n;
     v.force_t = c.force_t;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "world.hpp"
@@ -14,6 +15,7 @@ namespace compacta {
 namespace {
 
 constexpr double kPeriod = 12.0;
+constexpr double kMassMax = 1.5 * std::numbers::pi * 0.8 * 0.8;  // heaviest disk of the seam scene
 
 Vec2 momentum(const World& w, const std::vector<BodyId>& disks) {
   Vec2 p{};
@@ -39,43 +41,53 @@ double periodic_dx(double x1, double x2, double period) {
 WorldSettings seam_settings(double dt) {
   WorldSettings ws;
   ws.time_step = dt;
-  ws.gravity = {0.0, -1.0};
   ws.periodic_x = true;
   ws.period_x = kPeriod;
   ws.particle_material = {
       .friction = 0.5, .rolling_friction = 0.1, .cohesion_force = 0.5, .cohesion_range = 1e-2};
   ws.solver.tolerance = 1e-12;
-  ws.solver.max_sweeps = 100000;
+  ws.solver.max_sweeps = 10000;
   return ws;
 }
 
-// A small frictional, rolling-frictional, cohesive scene around x0 on a frictional floor: two
-// touching disks resting on the floor (their contact at x0), a smaller heavier disk falling
-// obliquely and spinning onto them, and a fourth disk sliding in along the floor. Same creation
-// order (same body ids) for every x0, hence the same contact list order.
+Vec2 unit(double degrees) {
+  const double a = degrees * std::numbers::pi / 180.0;
+  return {std::cos(a), std::sin(a)};
+}
+
+// A small cluster around x0 colliding obliquely, with friction, rolling friction and cohesion: a
+// pair A, B approaching each other (their contact at x = x0), a heavier disk C hitting A from
+// the upper left with spin, a smaller disk D hitting B from below; everything drifts with
+// v_d = 0.8 x̂ so that disks cross the seam. The contact graph stays a tree, so the contact
+// impulses are unique (no static indeterminacy) and can be compared: in a pair resting on a
+// frictional floor the forces are hyperstatic, and two copies agreeing to 1e-12 in velocity differ
+// by 5e-3 in force. Same creation order (same body ids) for every x0, hence the same contact list
+// order and, with the same number of rows, the same seeded sweep permutations.
 std::vector<BodyId> build_seam_scene(World& w, double x0) {
-  w.add_wall({.point = {0.0, 0.0},
-              .normal = {0.0, 1.0},
-              .material = {.friction = 0.4, .rolling_friction = 0.05}});
+  const Vec2 drift{0.8, 0.0};
+  const Vec2 a{x0 - 1.0, 5.0};
+  const Vec2 b{x0 + 1.0, 5.0};
+  const Vec2 ec = unit(115.0);
+  const Vec2 ed = unit(-60.0);
   std::vector<BodyId> disks;
-  disks.push_back(w.add_disk({.position = {x0 - 1.0, 1.0}}));
-  disks.push_back(w.add_disk({.position = {x0 + 1.0, 1.0}}));
-  disks.push_back(w.add_disk({.position = {x0 + 0.3, 3.0},
+  disks.push_back(w.add_disk({.position = a, .velocity = drift + Vec2{0.2, 0.1}}));
+  disks.push_back(w.add_disk({.position = b, .velocity = drift + Vec2{-0.2, 0.1}}));
+  disks.push_back(w.add_disk({.position = a + 2.2 * ec,
                               .radius = 0.8,
                               .density = 1.5,
-                              .velocity = {-0.7, -1.0},
+                              .velocity = drift - 1.2 * ec + 0.4 * perp(ec),
                               .angular_velocity = 2.0}));
-  disks.push_back(w.add_disk({.position = {x0 - 3.5, 0.6},
+  disks.push_back(w.add_disk({.position = b + 2.0 * ed,
                               .radius = 0.6,
-                              .velocity = {1.5, 0.0},
+                              .velocity = drift - 1.0 * ed + 0.3 * perp(ed),
                               .angular_velocity = -1.0}));
   return disks;
 }
 
 // Prediction: the dynamics is invariant under x → x + L_x/2 (mod L_x). The scene built at
-// x0 = L_x/2 (all contacts inside the box) and at x0 = 0 (the resting pair's contact on the seam
-// x = 0, the falling disk crossing it) gives the same velocities, spins, contact forces and
-// positions modulo L_x, to round-off amplified by the dynamics (≤ 1e-10).
+// x0 = L_x/2 (all contacts inside the box) and at x0 = 0 (the A–B contact on the seam x = 0, A
+// crossing it) gives the same contact states, velocities, spins, contact forces and positions
+// modulo L_x, to round-off amplified by the dynamics: 1e-10 (forces: see force_tol below).
 TEST(Periodic, ContactAcrossTheSeamBehavesLikeOneInside) {
   for (const double dt : {1e-2, 1e-3}) {
     SCOPED_TRACE(testing::Message() << "dt=" << dt);
@@ -84,37 +96,44 @@ TEST(Periodic, ContactAcrossTheSeamBehavesLikeOneInside) {
     const std::vector<BodyId> d1 = build_seam_scene(inside, 0.5 * kPeriod);
     const std::vector<BodyId> d2 = build_seam_scene(seam, 0.0);
     const int steps = static_cast<int>(std::lround(2.0 / dt));
-    bool straddled = false;
-    std::uint32_t max_contacts = 0;
+    int straddling_steps = 0;
+    std::uint32_t max_closed = 0;
     for (int k = 0; k < steps; ++k) {
       inside.step();
       seam.step();
       const auto c1 = inside.contacts();
       const auto c2 = seam.contacts();
       ASSERT_EQ(c1.size(), c2.size()) << "k=" << k;
-      std::uint32_t closed = 0;
+      max_closed = std::max(max_closed, seam.last_step().closed);
+      // The solver resolves the impulses of a step to ε relative to their sum (PHYSICS.md §5),
+      // and a closed contact's impulse carries its gap as m h/Δt, so a position round-off δx
+      // shows in its force as m δx/Δt² (δx = 1e-12: the measured position difference stays
+      // below 1.4e-12; the measured force difference is 3e-10 at Δt = 1e-2, 2.4e-7 at 1e-3).
+      double force_tol = 1e-12 * kMassMax / (dt * dt);
+      for (const ContactView& c : c1)
+        force_tol += 1e-10 * (std::abs(c.force_n) + std::abs(c.force_t));
       for (std::size_t c = 0; c < c1.size(); ++c) {
+        SCOPED_TRACE(testing::Message()
+                     << "k=" << k << " contact " << c1[c].a.index << "-" << c1[c].b.index);
         ASSERT_EQ(c1[c].a, c2[c].a);
         ASSERT_EQ(c1[c].b, c2[c].b);
-        EXPECT_EQ(c1[c].state, c2[c].state);
-        EXPECT_EQ(c1[c].neck, c2[c].neck);
-        EXPECT_NEAR(c1[c].normal.x, c2[c].normal.x, 1e-10);
-        EXPECT_NEAR(c1[c].normal.y, c2[c].normal.y, 1e-10);
-        EXPECT_NEAR(c1[c].gap, c2[c].gap, 1e-10);
-        EXPECT_NEAR(c1[c].force_n, c2[c].force_n, 1e-10);
-        EXPECT_NEAR(c1[c].force_t, c2[c].force_t, 1e-10);
-        EXPECT_NEAR(c1[c].torque_r, c2[c].torque_r, 1e-10);
-        closed += (c1[c].state & kClosed) ? 1u : 0u;
-        // A disk–disk contact whose two centres lie on either side of x = 0.
-        if (seam.bodies().is_disk(c2[c].a.index) && (c2[c].state & kClosed) &&
+        ASSERT_EQ(c1[c].state, c2[c].state);
+        ASSERT_EQ(c1[c].neck, c2[c].neck);
+        ASSERT_NEAR(c1[c].normal.x, c2[c].normal.x, 1e-10);
+        ASSERT_NEAR(c1[c].normal.y, c2[c].normal.y, 1e-10);
+        ASSERT_NEAR(c1[c].gap, c2[c].gap, 1e-10);
+        ASSERT_NEAR(c1[c].force_n, c2[c].force_n, force_tol);
+        ASSERT_NEAR(c1[c].force_t, c2[c].force_t, force_tol);
+        ASSERT_NEAR(c1[c].torque_r, c2[c].torque_r, force_tol);
+        // A closed contact whose two centres lie on either side of x = 0.
+        if ((c2[c].state & kClosed) &&
             std::abs(seam.position(c2[c].a).x - seam.position(c2[c].b).x) > 0.5 * kPeriod) {
-          straddled = true;
+          ++straddling_steps;
         }
       }
-      max_contacts = std::max(max_contacts, closed);
     }
-    EXPECT_TRUE(straddled) << "the scene must hold a closed contact across the seam";
-    EXPECT_GE(max_contacts, 4u) << "the scene must be a real multi-contact scene";
+    EXPECT_GT(straddling_steps, steps / 2) << "a closed contact must straddle the seam";
+    EXPECT_GE(max_closed, 2u) << "the scene must be a multi-contact scene";
     for (std::size_t k = 0; k < d1.size(); ++k) {
       SCOPED_TRACE(testing::Message() << "disk " << k);
       const Vec2 x1 = inside.position(d1[k]);
@@ -128,6 +147,8 @@ TEST(Periodic, ContactAcrossTheSeamBehavesLikeOneInside) {
       EXPECT_GE(x2.x, 0.0);
       EXPECT_LT(x2.x, kPeriod);
     }
+    EXPECT_GT(seam.position(d2[0]).x, 0.0) << "A crossed the seam from x < 0";
+    EXPECT_LT(seam.position(d2[0]).x, 0.5 * kPeriod) << "A crossed the seam from x < 0";
   }
 }
 

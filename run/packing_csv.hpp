@@ -1,0 +1,27 @@
+// Packing files: a plain CSV that a user can write by hand or with any script, read back bit
+// for bit (docs/packings.md):
+//
+//   # compacta packing, 3 disks          comment lines start with '#'
+//   # period_x = 40                      required, once, before the header: L_x [length]
+//   x,y,radius                           header row, exactly these columns
+//   1.5,1,1                              one row per disk [length]
+//
+// Numbers are written with 17 significant digits, so write → read round-trips exactly.
+#pragma once
+
+#include <filesystem>
+
+#include "packings.hpp"
+
+namespace compacta {
+
+// Throws std::runtime_error("path: cannot write") if the file cannot be written.
+void write_packing_csv(const Packing& p, const std::filesystem::path& path);
+
+// Throws std::runtime_error("path:line: message") for a file that cannot be read, a missing or
+// repeated period_x, a wrong header, a row without exactly 3 numbers, a non-finite number or a
+// radius ≤ 0. Blank lines and other comments are skipped; x is used as given (the engine wraps
+// it into [0, L_x)).
+Packing read_packing_csv(const std::filesystem::path& path);
+
+}  // namespace compacta

@@ -328,7 +328,7 @@ TEST(Solver, TangentialLocalSolverIsTheExactBoxConstrainedMinimiser) {
 
 // Closed forms for the Delassus block of a disk (mass m, I = m r²/2) on a wall (PHYSICS.md §3):
 // W_tt = 1/m + r²/I = 3/m, W_tr = −r/I, W_rr = 1/I, for a disk sliding at u_t > 0 without spin.
-//  - μ_r = 0 (x_r pinned at 0), large μ: the tangential row sticks alone, x_t = −u_t/W_tt =
+//  - μ_r = 0 (no rolling torque, x_r = 0), large μ: the tangential row sticks, x_t = −u_t/W_tt =
 //    −m u_t/3, so the disk leaves rolling without slip at 2u_t/3 (the classic result).
 //  - Large μ and μ_r: both rows locked, W x + b = 0, x = (−m u_t, −m r u_t): the disk stops dead,
 //    translation and spin.

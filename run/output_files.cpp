@@ -8,10 +8,7 @@
 
 #include "observables.hpp"
 #include "output_vtk.hpp"
-#if __has_include("render_png.hpp")
 #include "render_png.hpp"
-#define COMPACTA_HAVE_PNG 1
-#endif
 
 namespace compacta {
 
@@ -31,12 +28,7 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
 }
 
 void write_picture(const World& world, const scenes::CompactionBox&, const fs::path& path) {
-#ifdef COMPACTA_HAVE_PNG
   render_png(world, path.string(), RenderSettings{});
-#else
-  (void)world;
-  (void)path;
-#endif
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #include "measure.hpp"
 #include "observables.hpp"
 #include "output_files.hpp"
+#include "packing_csv.hpp"
 #include "packing_setup.hpp"
 #include "scenario_io.hpp"
 #include "version.hpp"
@@ -97,6 +98,9 @@ class Run {
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
+  void write_frame_picture();
+  // The disks as a packing file (packing.kind = "file" starts a run from it).
+  void write_packing(const fs::path& path) const;
   void write_checkpoint();
   void read_checkpoint();
   void write_summary(const char* status);
@@ -166,6 +170,7 @@ int Run::start_fresh() {
   if (s_.output.profile_interval > 0) write_profile();
   write_vtk_frame();
   if (s_.output.png) write_picture(*world_, box_, dir_ / "initial.png");
+  write_packing(dir_ / "initial_packing.csv");
   write_checkpoint();  // a run killed before its first periodic checkpoint can still resume
   if (!o_.quiet) {
     std::printf("compacta %s: %zu disks, L_x = %g, initial solid fraction %.4f, z = %.3f\n",
@@ -198,6 +203,7 @@ int Run::loop() {
   const std::uint64_t series_every = steps_for(s_.output.series_interval, s_.time_step);
   const std::uint64_t profile_every = steps_for(s_.output.profile_interval, s_.time_step);
   const std::uint64_t vtk_every = steps_for(s_.output.vtk_interval, s_.time_step);
+  const std::uint64_t png_every = steps_for(s_.output.png_interval, s_.time_step);
   const auto checkpoint_every = static_cast<std::uint64_t>(s_.output.checkpoint_steps);
   bool running = true;
   while (running) {
@@ -225,6 +231,7 @@ int Run::loop() {
     if (series_every && st_.step % series_every == 0) write_series_row();
     if (profile_every && st_.step % profile_every == 0) write_profile();
     if (vtk_every && st_.step % vtk_every == 0) write_vtk_frame();
+    if (png_every && st_.step % png_every == 0) write_frame_picture();
     if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
     log_progress(false);
     if (o_.abort_after_steps >= 0 &&
@@ -235,6 +242,7 @@ int Run::loop() {
   if (series_every == 0 || st_.step % series_every != 0) write_series_row();
   if (vtk_every == 0 || st_.step % vtk_every != 0) write_vtk_frame();
   if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
+  write_packing(dir_ / "final_packing.csv");
   log_progress(true);
   write_checkpoint();  // the finished state, so --resume says it is done
   write_summary(st_.finished == 1 ? "finished" : "time_limit");
@@ -367,6 +375,23 @@ void Run::write_profile() {
 void Run::write_vtk_frame() {
   files_.write_vtk(*world_, dir_, st_.vtk_frames, vtk_times_);
   ++st_.vtk_frames;
+}
+
+void Run::write_frame_picture() {
+  fs::create_directories(dir_ / "pictures");
+  char name[64];
+  std::snprintf(name, sizeof name, "frame_%09llu.png", static_cast<unsigned long long>(st_.step));
+  write_picture(*world_, box_, dir_ / "pictures" / name);
+}
+
+void Run::write_packing(const fs::path& path) const {
+  Packing p;
+  p.period_x = world_->settings().period_x;
+  for (const BodyId d : box_.disks) {
+    p.centres.push_back(world_->position(d));
+    p.radii.push_back(world_->radius(d));
+  }
+  write_packing_csv(p, path);
 }
 
 void Run::write_checkpoint() {

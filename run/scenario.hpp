@@ -63,6 +63,7 @@ struct OutputSpec {
   int profile_bins = 40;          // bins of the profiles along y [1]
   double vtk_interval = 0.0;      // time between ParaView frames [time]; 0 = first and last only
   bool png = true;                // pictures of the initial and final states
+  double png_interval = 0.0;      // time between pictures/frame_*.png [time]; 0 = none
   int checkpoint_steps = 5000;    // steps between checkpoints [1]; 0 = none
   bool progress = true;           // progress bar on a terminal
 };

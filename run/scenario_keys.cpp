@@ -269,6 +269,9 @@ std::vector<ScenarioKey> make_keys() {
                    [](Scenario& s) -> double& { return s.output.vtk_interval; }));
   k.push_back(boolean("output.png", "pictures of the initial and final states",
                       [](Scenario& s) -> bool& { return s.output.png; }));
+  k.push_back(real("output.png_interval", "time",
+                   "time between pictures/frame_NNNNNN.png during the run (0: none)",
+                   [](Scenario& s) -> double& { return s.output.png_interval; }));
   k.push_back(integer<int>(
       "output.checkpoint_steps", "1", "steps between checkpoints (0: none)",
       [](Scenario& s) -> int& { return s.output.checkpoint_steps; }, 0, 1e9));

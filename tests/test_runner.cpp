@@ -99,7 +99,8 @@ TEST(Runner, ShockRunComesToRestUnderThePistonStressAndWritesEveryOutput) {
   s.solver.max_sweeps = 2000;
   ASSERT_EQ(run_scenario(s, quiet_options(dir)), kRunOk);
   for (const char* f : {"scenario.toml", "series.csv", "profiles.csv", "summary.json",
-                        "particles.pvd", "contacts.pvd", "checkpoint.bin"}) {
+                        "particles.pvd", "contacts.pvd", "checkpoint.bin", "initial.png",
+                        "final.png", "initial_packing.csv", "final_packing.csv"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   EXPECT_TRUE(fs::exists(dir / "vtk" / "particles_000000.vtp"));

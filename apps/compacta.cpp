@@ -4,12 +4,41 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "runner.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
 #include "version.hpp"
+
+namespace {
+
+// Studies are batches of ordinary runs plus fits and figures, done by the project's analysis
+// package (analysis/compacta_analysis) under Debian's Python; it calls this executable back
+// for each run.
+int run_study(const std::vector<std::string>& args) {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return 1;
+  self[n] = 0;
+  const std::string path = std::string(COMPACTA_SOURCE_DIR) + "/analysis";
+  setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<std::string> argv_s = {"/usr/bin/python3", "-m", "compacta_analysis", "study"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  argv_s.push_back("--compacta");
+  argv_s.push_back(self);
+  std::vector<char*> argv_c;
+  for (auto& a : argv_s) argv_c.push_back(a.data());
+  argv_c.push_back(nullptr);
+  execv(argv_c[0], argv_c.data());
+  std::perror("compacta study: cannot start /usr/bin/python3");
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace compacta;
@@ -27,6 +56,15 @@ int main(int argc, char** argv) {
   run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
   run->footer(keys);
 
+  std::vector<std::string> study_args;
+  auto* study = app.add_subcommand(
+      "study",
+      "run a study of the paper (shock, quasistatic, strain, vmin, front, fractal, laws, "
+      "convergence) and write its data, figures and report; see docs/studies.md");
+  study->allow_extras();
+  study->prefix_command();
+  study->add_option("args", study_args, "NAME --out DIR [--quick] [--jobs N] ...");
+
   std::string check_path;
   auto* check = app.add_subcommand("check", "validate a scenario without running it");
   check->add_option("scenario", check_path, "scenario file (TOML)")->required();
@@ -38,6 +76,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (study->parsed()) {
+      std::vector<std::string> rest = study->remaining();
+      study_args.insert(study_args.end(), rest.begin(), rest.end());
+      return run_study(study_args);
+    }
     if (check->parsed()) {
       const Scenario s = read_scenario(check_path);
       std::printf("%s: valid\n", check_path.c_str());

@@ -17,18 +17,12 @@
 
 #include "world.hpp"
 
+#include "support.hpp"
+
 namespace compacta {
 namespace {
 
-double kinetic_energy(const World& w, const std::vector<BodyId>& disks) {
-  double e = 0.0;
-  for (const BodyId b : disks) {
-    const Vec2 v = w.velocity(b);
-    const double om = w.angular_velocity(b);
-    e += 0.5 * w.mass(b) * dot(v, v) + 0.5 * w.inertia(b) * om * om;
-  }
-  return e;
-}
+using test::kinetic_energy;
 
 // Gas of the energy tests: 6 × 4 polydisperse disks (r ∈ [0.4, 0.6], ρ ∈ [0.5, 2]) on a jittered
 // grid of pitch 1.6 in a periodic box L_x = 9.6 between a frictional floor y = 0 and a

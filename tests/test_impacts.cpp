@@ -12,6 +12,8 @@
 
 #include "world.hpp"
 
+#include "support.hpp"
+
 namespace compacta {
 namespace {
 
@@ -20,21 +22,9 @@ struct DiskSpec {
   double density = 1.0;
 };
 
-Vec2 momentum(const World& w, const std::vector<BodyId>& disks) {
-  Vec2 p{};
-  for (const BodyId b : disks) p += w.mass(b) * w.velocity(b);
-  return p;
-}
+using test::momentum;
 
-double kinetic_energy(const World& w, const std::vector<BodyId>& disks) {
-  double e = 0.0;
-  for (const BodyId b : disks) {
-    const Vec2 v = w.velocity(b);
-    const double om = w.angular_velocity(b);
-    e += 0.5 * w.mass(b) * dot(v, v) + 0.5 * w.inertia(b) * om * om;
-  }
-  return e;
-}
+using test::kinetic_energy;
 
 double gap(const World& w, BodyId a, BodyId b) {
   return length(w.position(b) - w.position(a)) - w.radius(a) - w.radius(b);

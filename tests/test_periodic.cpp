@@ -11,27 +11,17 @@
 
 #include "world.hpp"
 
+#include "support.hpp"
+
 namespace compacta {
 namespace {
 
 constexpr double kPeriod = 12.0;
 constexpr double kMassMax = 1.5 * std::numbers::pi * 0.8 * 0.8;  // heaviest disk of the seam scene
 
-Vec2 momentum(const World& w, const std::vector<BodyId>& disks) {
-  Vec2 p{};
-  for (const BodyId b : disks) p += w.mass(b) * w.velocity(b);
-  return p;
-}
+using test::momentum;
 
-double kinetic_energy(const World& w, const std::vector<BodyId>& disks) {
-  double e = 0.0;
-  for (const BodyId b : disks) {
-    const Vec2 v = w.velocity(b);
-    const double om = w.angular_velocity(b);
-    e += 0.5 * w.mass(b) * dot(v, v) + 0.5 * w.inertia(b) * om * om;
-  }
-  return e;
-}
+using test::kinetic_energy;
 
 // Difference of two x coordinates modulo L, in [−L/2, L/2].
 double periodic_dx(double x1, double x2, double period) {

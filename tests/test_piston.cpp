@@ -11,20 +11,14 @@
 #include "scenes.hpp"
 #include "world.hpp"
 
+#include "support.hpp"
+
 namespace compacta {
 namespace {
 
 constexpr double kDts[] = {1e-2, 1e-3};
 
-double kinetic_energy(const World& w, const std::vector<BodyId>& disks) {
-  double e = 0.0;
-  for (const BodyId d : disks) {
-    const Vec2 v = w.velocity(d);
-    const double om = w.angular_velocity(d);
-    e += 0.5 * w.mass(d) * dot(v, v) + 0.5 * w.inertia(d) * om * om;
-  }
-  return e;
-}
+using test::kinetic_energy;
 
 // Shock compaction of a small cohesive ballistic deposit (friction, rolling friction, necks) by
 // a piston with force F = σ L_x, no gravity, until everything is at rest. At rest the momentum

@@ -254,6 +254,13 @@ std::vector<ScenarioKey> make_keys() {
                                  {{"random_each_sweep", SweepOrder::random_each_sweep},
                                   {"random_each_step", SweepOrder::random_each_step},
                                   {"fixed", SweepOrder::fixed}}));
+  k.push_back(choice<SolverMethod>(
+      "solver.method", "gauss_seidel (sequential) or colored (graph-coloured, parallel)",
+      [](Scenario& s) -> SolverMethod& { return s.solver.method; },
+      {{"gauss_seidel", SolverMethod::gauss_seidel}, {"colored", SolverMethod::colored}}));
+  k.push_back(integer<int>(
+      "solver.threads", "1", "threads of the colored solver (same results for any count)",
+      [](Scenario& s) -> int& { return s.solver.threads; }, 1, 1024));
   k.push_back(real("gravity", "length/time^2", "gravity along -y (0: none)",
                    [](Scenario& s) -> double& { return s.gravity; }));
   k.push_back(real(

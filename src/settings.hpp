@@ -36,6 +36,12 @@ enum class SweepOrder : std::uint8_t {
   fixed,              // contact list order (sorted by body ids)
 };
 
+// Which solver runs stage 5 of the step (docs/performance.md compares them on the same scenes).
+enum class SolverMethod : std::uint8_t {
+  gauss_seidel,  // solver_nlgs.cpp: sequential, visits the contacts in a seeded permutation
+  colored,       // solver_colored.cpp: graph-coloured Gauss–Seidel, parallel over `threads`
+};
+
 struct SolverSettings {
   double tolerance = 1e-6;  // ε: stop when Σ|ΔR|/Σ|R| over a sweep is below it [1]
   int max_sweeps = 2000;    // cap on sweeps per step; a step that hits it is counted [1]
@@ -43,6 +49,12 @@ struct SolverSettings {
   bool warm_start = true;   // start from the previous step's impulses of persisting pairs
   SweepOrder order = SweepOrder::random_each_sweep;
   std::uint64_t seed = 1;  // seed of the sweep permutations
+  SolverMethod method = SolverMethod::gauss_seidel;
+  // colored: OpenMP threads of the sweep [1]; the results are the same bits for every count.
+  int threads = 1;
+  // colored: fewer threads on small problems, at least this many contact rows each [1] (a
+  // thread with less work would mostly wait at the barriers between colour classes).
+  int rows_per_thread = 2048;
 };
 
 struct WorldSettings {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "integrate.hpp"
+#include "solver_colored.hpp"
 
 namespace compacta {
 
@@ -125,6 +126,12 @@ void World::find_contacts(double alert) {
 SolveStats World::solve_contacts() {
   SolverContext ctx{
       contacts_.rows(), bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
+  switch (settings_.solver.method) {
+    case SolverMethod::colored:
+      return solve_colored(ctx);
+    case SolverMethod::gauss_seidel:
+      break;
+  }
   return solve_nlgs(ctx);
 }
 

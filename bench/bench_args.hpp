@@ -1,0 +1,74 @@
+// Command-line parsing shared by the benchmark programs: `--key value` pairs, nothing else.
+#pragma once
+
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "settings.hpp"
+
+namespace compacta::bench {
+
+class Args {
+ public:
+  Args(int argc, char** argv) : argc_(argc), argv_(argv) {}
+
+  const char* find(const char* key) const {
+    for (int a = 1; a + 1 < argc_; ++a) {
+      if (!std::strcmp(argv_[a], key)) return argv_[a + 1];
+    }
+    return nullptr;
+  }
+  bool flag(const char* key) const {
+    for (int a = 1; a < argc_; ++a) {
+      if (!std::strcmp(argv_[a], key)) return true;
+    }
+    return false;
+  }
+  double real(const char* key, double fallback) const {
+    const char* v = find(key);
+    return v ? std::strtod(v, nullptr) : fallback;
+  }
+  int integer(const char* key, int fallback) const {
+    const char* v = find(key);
+    return v ? std::atoi(v) : fallback;
+  }
+  SolverMethod method(SolverMethod fallback) const {
+    const char* v = find("--method");
+    if (!v) return fallback;
+    if (!std::strcmp(v, "gauss_seidel")) return SolverMethod::gauss_seidel;
+    if (!std::strcmp(v, "colored")) return SolverMethod::colored;
+    throw std::invalid_argument(std::string("unknown --method ") + v);
+  }
+  SweepOrder order(SweepOrder fallback) const {
+    const char* v = find("--order");
+    if (!v) return fallback;
+    if (!std::strcmp(v, "random_each_sweep")) return SweepOrder::random_each_sweep;
+    if (!std::strcmp(v, "random_each_step")) return SweepOrder::random_each_step;
+    if (!std::strcmp(v, "fixed")) return SweepOrder::fixed;
+    throw std::invalid_argument(std::string("unknown --order ") + v);
+  }
+
+ private:
+  int argc_;
+  char** argv_;
+};
+
+inline const char* method_name(SolverMethod m) {
+  return m == SolverMethod::colored ? "colored" : "gauss_seidel";
+}
+
+inline const char* order_name(SweepOrder o) {
+  switch (o) {
+    case SweepOrder::random_each_sweep:
+      return "random_each_sweep";
+    case SweepOrder::random_each_step:
+      return "random_each_step";
+    case SweepOrder::fixed:
+      return "fixed";
+  }
+  return "?";
+}
+
+}  // namespace compacta::bench

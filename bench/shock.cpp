@@ -1,0 +1,75 @@
+// compacta-bench-shock: the shock compaction of shock_scene.hpp run to rest in-process, with the
+// solver statistics the sweeps study needs (docs/performance.md, "Sweeps per step").
+//   compacta-bench-shock [--sigma 1] [--count 1000] [--method gauss_seidel|colored]
+//                        [--threads 1] [--order random_each_sweep|random_each_step|fixed]
+//                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]
+//                        [--max-steps 200000]
+// Prints one line of key=value pairs.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "bench_args.hpp"
+#include "measure.hpp"
+#include "observables.hpp"
+#include "shock_scene.hpp"
+
+using namespace compacta;
+using namespace compacta::bench;
+
+int main(int argc, char** argv) {
+  const Args args(argc, argv);
+  ShockBenchSettings bs;
+  bs.stress_tilde = args.real("--sigma", 1.0);
+  bs.count = args.integer("--count", bs.count);
+  bs.period_x = args.real("--period", bs.period_x);
+  bs.seed = static_cast<std::uint64_t>(args.integer("--seed", 12345));
+  bs.solver.tolerance = args.real("--tolerance", bs.solver.tolerance);
+  bs.solver.max_sweeps = args.integer("--max-sweeps", bs.solver.max_sweeps);
+  bs.solver.method = args.method(SolverMethod::gauss_seidel);
+  bs.solver.threads = args.integer("--threads", 1);
+  bs.solver.order = args.order(SweepOrder::random_each_sweep);
+  const int max_steps = args.integer("--max-steps", 200000);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  ShockScene scene = make_shock_scene(shock_scenario(bs));
+  RestDetector rest(scene.scenario);
+  World& w = *scene.world;
+  const double nu0 = solid_fraction(w, scene.box);
+  std::vector<int> sweeps;
+  bool at_rest = false;
+  for (int k = 0; k < max_steps && !at_rest; ++k) {
+    sweeps.push_back(w.step().sweeps);
+    at_rest = rest.at_rest(scene);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const RunStats& r = w.run_stats();
+  std::vector<int> sorted = sweeps;
+  std::sort(sorted.begin(), sorted.end());
+  const auto pct = [&](double q) {
+    return sorted.empty()
+               ? 0
+               : sorted[static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1))];
+  };
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const Measurement m = measure(w, scene.box, 0.0);
+  std::printf(
+      "scene=shock N=%d sigma_tilde=%g method=%s threads=%d order=%s tolerance=%g "
+      "max_sweeps=%d at_rest=%d steps=%llu sim_time=%.3f wall_s=%.3f nu_initial=%.4f "
+      "nu_final=%.5f z_final=%.3f sweeps_total=%llu sweeps_mean=%.1f sweeps_median=%d "
+      "sweeps_p90=%d sweeps_max=%d steps_at_cap=%llu necks_formed=%llu necks_broken=%llu "
+      "max_rss_kib=%ld\n",
+      bs.count, bs.stress_tilde, method_name(bs.solver.method), bs.solver.threads,
+      order_name(bs.solver.order), bs.solver.tolerance, bs.solver.max_sweeps, at_rest ? 1 : 0,
+      static_cast<unsigned long long>(r.steps), w.time(),
+      std::chrono::duration<double>(t1 - t0).count(), nu0, m.nu, m.z,
+      static_cast<unsigned long long>(r.sweeps),
+      static_cast<double>(r.sweeps) / static_cast<double>(std::max<std::uint64_t>(1, r.steps)),
+      pct(0.5), pct(0.9), r.max_sweeps_in_a_step, static_cast<unsigned long long>(r.steps_at_cap),
+      static_cast<unsigned long long>(r.necks_formed),
+      static_cast<unsigned long long>(r.necks_broken), ru.ru_maxrss);
+  return at_rest ? 0 : 1;
+}

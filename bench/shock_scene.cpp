@@ -1,0 +1,64 @@
+#include "shock_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "observables.hpp"
+#include "packing_setup.hpp"
+
+namespace compacta::bench {
+
+Scenario shock_scenario(const ShockBenchSettings& s) {
+  Scenario sc;
+  sc.seed = s.seed;
+  sc.packing.count = s.count;
+  sc.box.period_x = s.period_x;
+  sc.particles = {.friction = 0.3, .rolling_friction = 0.1, .cohesion_force = 1.0};
+  sc.piston.mass_ratio = s.piston_ratio;
+  sc.protocol.kind = ProtocolKind::shock;
+  sc.protocol.stress = s.stress_tilde;
+  sc.solver = s.solver;
+  sc.output.png = false;
+  sc.output.checkpoint_steps = 0;
+  sc.output.progress = false;
+  sc.output.series_interval = 1.0;
+  sc.output.profile_interval = 0.0;
+  return sc;
+}
+
+ShockScene make_shock_scene(const Scenario& s) {
+  ShockScene scene;
+  scene.scenario = s;
+  const Packing packing = make_initial_packing(s);
+  // As run/runner.cpp world_settings(): periodic box, the scenario's law and solver.
+  WorldSettings ws;
+  ws.time_step = s.time_step;
+  ws.gravity = {0.0, -s.gravity};
+  ws.periodic_x = true;
+  ws.period_x = packing.period_x;
+  ws.particle_material = s.particles;
+  ws.solver = s.solver;
+  ws.solver.seed = s.seed;
+  scene.world = std::make_unique<World>(ws);
+  scene.box = place_packing(*scene.world, s, packing);
+  // Shock: the full stress σ = σ̃ F_c / r on the piston from t = 0 (paper Eq. 3, 2D).
+  const double sigma = s.protocol.stress * s.particles.cohesion_force / s.packing.radius;
+  scene.world->set_piston_force(scene.box.piston, sigma * packing.period_x);
+  return scene;
+}
+
+bool RestDetector::at_rest(const ShockScene& scene) {
+  const auto& p = s_.protocol;
+  const double n = static_cast<double>(scene.box.disks.size());
+  const double kinetic = kinetic_energy(*scene.world, scene.box).disks();
+  const double vp = scene.world->velocity(scene.box.piston).y;
+  const bool quiet =
+      kinetic / n < p.rest_energy * s_.particles.cohesion_force * s_.packing.radius &&
+      std::abs(vp) < p.rest_velocity;
+  quiet_steps_ = quiet ? quiet_steps_ + 1 : 0;
+  const auto rest_steps = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(p.rest_time / s_.time_step)));
+  return quiet_steps_ >= rest_steps;
+}
+
+}  // namespace compacta::bench

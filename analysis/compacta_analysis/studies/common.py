@@ -1,0 +1,254 @@
+"""What every study shares: the physical parameters, the stress-dependent numerical settings,
+the run bookkeeping and the loading of finished runs.
+
+Physical parameters (docs/studies.md; PHYSICS.md §4, defaults of compacta): Coulomb friction
+μ = 0.3, rolling friction μ_r = 0.1 (threshold μ_r r̄ (R_n + F_c)), cohesion F_c = 1 acting
+within d_c = 10⁻³ r, frictionless non-cohesive floor and piston, no gravity, monodisperse disks
+r = ρ = 1.
+
+Numerical settings that depend on the piston stress σ̃ (rigid particles have no other stress
+scale than F_c/r, so velocities scale as √(σ/ρ) (Eq. 11) and times as 1/√σ̃):
+- time step Δt = Δt_0 · min(1, σ̃^(−1/2)), Δt_0 = 5·10⁻³: above σ̃ = 1 the displacement per step
+  v·Δt stays what it is at σ̃ = 1 (≈ d_c). A fixed Δt lets v·Δt grow as √σ̃ beyond the cohesion
+  range, where a too large Δt raises the effective cohesion (PHYSICS.md §5); the convergence
+  study checks both rules.
+- rest criteria: piston speed < 10⁻² √σ̃ and kinetic energy per particle < 10⁻⁴ σ̃ F_c r during
+  σ̃^(−1/2) time units (200 steps for σ̃ ≥ 1): thresholds scaled with the velocity, energy and
+  time scales, far below their values during the compaction, but above the residual jitter
+  of a jammed packing (solver at its sweep cap, piston jitter 10⁻⁴…10⁻³) and the energy of
+  freed disks that keep spinning in their pores. compacta's defaults (10⁻⁴, 10⁻⁸) are never
+  met then, and met too early at low stress, before the piston has started.
+- solver tolerance ε = 10⁻⁴ (relative impulse change), at most 1000 sweeps per step.
+- max_time: a run that creeps on longer stops with status "time_limit" (kept and flagged).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import data, runs, scenario_toml
+
+DT0 = 5e-3  # Δt at σ̃ ≤ 1 [time]
+TOLERANCE = 1e-4
+MU, MU_R, D_C = 0.3, 0.1, 1e-3
+NU_BALLISTIC = 0.32  # typical solid fraction of a ballistic deposit, for size estimates
+
+PHYSICS = {
+    "particles": {
+        "friction": MU,
+        "rolling_friction": MU_R,
+        "cohesion_force": 1.0,
+        "cohesion_range": D_C,
+    },
+    "solver": {"tolerance": TOLERANCE, "max_sweeps": 1000},
+    "output": {"png": False, "progress": False, "vtk_interval": 0.0},
+}
+
+
+def time_step(sigma: float, dt0: float = DT0) -> float:
+    return dt0 * min(1.0, sigma**-0.5)
+
+
+def rest_settings(sigma: float) -> dict[str, float]:
+    """Rest criteria of a shock at σ̃ (see the module text): piston speed below 1 % of √σ̃ (the
+    plateau speed is ≈ 1.3 √σ̃, Eq. 11) and kinetic energy per disk below 10⁻⁴ σ̃ (≈ 3·10⁴
+    below its value during the compaction, ≈ 2.7 σ̃), both during σ̃^(−1/2) time units. Once the
+    packing is jammed the solver's residual makes the piston jitter at 10⁻⁴…10⁻³ and a few
+    freed disks keep spinning in their pores (no contact, no rolling friction), so tighter
+    thresholds are never met and the run creeps on to max_time without changing ν."""
+    return {
+        "rest_energy": 1e-4 * sigma,
+        "rest_velocity": 1e-2 * math.sqrt(sigma),
+        "rest_time": sigma**-0.5,
+    }
+
+
+def ballistic(count: int, aspect_ratio: float, seed: int, mass_ratio: float) -> dict[str, Any]:
+    return {
+        "seed": seed,
+        "packing": {"kind": "ballistic", "count": count},
+        "box": {"aspect_ratio": float(aspect_ratio)},
+        "piston": {"mass_ratio": float(mass_ratio)},
+    }
+
+
+def deposit_height(count: int, aspect_ratio: float, nu: float = NU_BALLISTIC) -> float:
+    """Height of a ballistic deposit of N unit disks with L_y/L_x = aspect_ratio."""
+    area = count * math.pi / nu
+    return math.sqrt(area * aspect_ratio)
+
+
+def shock(packing: dict[str, Any], sigma: float, max_time: float, dt0: float = DT0, **extra):
+    """A shock compaction at σ̃ with the stress-dependent settings."""
+    sc = scenario_toml.merge(
+        PHYSICS,
+        packing,
+        {"protocol": {"kind": "shock", "stress": float(sigma), "max_time": float(max_time)}},
+        {"protocol": rest_settings(sigma)},
+        {"solver": {"time_step": time_step(sigma, dt0)}},
+    )
+    return scenario_toml.merge(sc, extra) if extra else sc
+
+
+def infinite_stress_limit(packing: dict[str, Any], max_time: float, cohesion: float = 1e-4):
+    """The σ̃ → ∞ limit of a shock: the same piston stress σ = 1 F_c⁰/r with the cohesion reduced
+    to `cohesion` (σ̃ = σ r/F_c = 1/cohesion), Coulomb and rolling friction kept. Δt and the
+    rest criteria are those of σ = 1 (compacta scales rest_energy by F_c r)."""
+    sc = shock(packing, 1.0, max_time)
+    return scenario_toml.merge(
+        sc,
+        {
+            "particles": {"cohesion_force": cohesion},
+            "protocol": {"stress": 1.0 / cohesion, "rest_energy": 1e-4 / cohesion},
+        },
+    )
+
+
+VMIN_STRESS = 10.0  # σ̃ of the V_min runs (ν_max does not depend on it; the vmin study checks)
+
+
+def vmin_rest_settings(sigma: float) -> dict[str, float]:
+    """Rest criteria of the V_min runs: the piston speed alone. Without rolling friction a disk
+    that has lost its contacts (a rattler) keeps spinning for ever, so the kinetic energy never
+    drops below a threshold; and the jammed frictional packing keeps the solver at its sweep
+    cap, whose residual makes the piston jitter at ~10⁻³ √σ̃. The piston speed threshold
+    3·10⁻³ √σ̃ is still ~10³ below the compaction speed (~√σ̃)."""
+    return {
+        "rest_energy": 1e6,
+        "rest_velocity": 3e-3 * math.sqrt(sigma),
+        "rest_time": 2.0 * sigma**-0.5,
+    }
+
+
+def vmin(packing: dict[str, Any], max_time: float, sigma: float = VMIN_STRESS, dt0: float = DT0):
+    """V_min run (cohesion and rolling friction off): without cohesion there is no stress
+    scale, so σ̃ only sets the speed; the run keeps Δt_0 (an effective time step √σ̃ larger
+    than at σ̃ = 1) and stops on the piston speed (vmin_rest_settings)."""
+    return scenario_toml.merge(
+        PHYSICS,
+        packing,
+        {"protocol": {"kind": "vmin", "stress": float(sigma), "max_time": float(max_time)}},
+        {"protocol": vmin_rest_settings(sigma)},
+        {"solver": {"time_step": dt0}},
+    )
+
+
+def sigma_id(sigma: float) -> str:
+    return f"sig{math.log10(sigma):+.2f}"
+
+
+def log_spaced(lo_exp: float, hi_exp: float, per_decade: int) -> list[float]:
+    n = int(round((hi_exp - lo_exp) * per_decade)) + 1
+    return [float(10 ** (lo_exp + k / per_decade)) for k in range(n)]
+
+
+@dataclass
+class Context:
+    """A study's folder and how its runs are executed."""
+
+    out: Path
+    quick: bool = False
+    jobs: int | None = None
+    compacta: Path | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+    log: Any = None
+    analyse_only: bool = False
+
+    def run_dir(self, run_id: str) -> Path:
+        return self.out / "runs" / run_id
+
+    def execute(self, specs: list[runs.RunSpec], name: str) -> dict[str, runs.RunOutcome]:
+        self.out.mkdir(parents=True, exist_ok=True)
+        size = "quick" if self.quick else "full"
+        runs.write_scenarios(self.out, specs, comment=f"compacta_analysis study {name} ({size})")
+        if self.analyse_only:
+            return {}
+        if self.compacta is None:
+            self.compacta = runs.find_compacta()
+        return runs.run_all(self.out, specs, self.compacta, self.jobs, log=self.log)
+
+    def sub(self, name: str, **options) -> "Context":
+        """A context for another study in DIR/<name> (for studies that need another's data)."""
+        return Context(
+            self.out / name,
+            self.quick,
+            self.jobs,
+            self.compacta,
+            {**self.options, **options},
+            self.log,
+            self.analyse_only,
+        )
+
+
+@dataclass
+class Run:
+    """A finished run, loaded."""
+
+    spec: runs.RunSpec
+    dir: Path
+    summary: dict[str, Any]
+
+    @property
+    def status(self) -> str:
+        return self.summary.get("status", "missing")
+
+    @property
+    def nu(self) -> float:
+        return float(self.summary["final"]["nu"])
+
+    @property
+    def nu0(self) -> float:
+        return float(self.summary["initial"]["nu"])
+
+    @property
+    def at_rest(self) -> bool:
+        return bool(self.summary.get("at_rest", False))
+
+    def series(self) -> dict[str, np.ndarray]:
+        return data.read_series(self.dir)
+
+    def profiles(self) -> data.Profiles:
+        return data.read_profiles(self.dir)
+
+    def levels(self) -> dict[str, np.ndarray]:
+        return data.read_levels(self.dir)
+
+
+def load(ctx: Context, specs: list[runs.RunSpec]) -> tuple[dict[str, Run], list[str]]:
+    """The usable runs (status finished or time_limit) by id, and notes on the others."""
+    out, notes = {}, []
+    for s in specs:
+        d = ctx.run_dir(s.id)
+        try:
+            summary = data.read_summary(d)
+        except (OSError, ValueError):
+            notes.append(f"{s.id}: no summary (not run or failed; see logs/{s.id}.log)")
+            continue
+        if summary.get("status") not in runs.DONE_STATUSES:
+            notes.append(f"{s.id}: status {summary.get('status')} (left out)")
+            continue
+        out[s.id] = Run(s, d, summary)
+    return out, notes
+
+
+def read_study_summary(path: Path) -> dict[str, Any] | None:
+    try:
+        return json.loads((Path(path) / "summary.json").read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def wall_times(loaded: dict[str, Run]) -> dict[str, float]:
+    w = [r.summary.get("wall_time_s", 0.0) for r in loaded.values()]
+    return {"runs": len(w), "cpu_seconds_total": float(sum(w)), "longest_run_s": max(w, default=0)}
+
+
+def cpu_count() -> int:
+    return os.cpu_count() or 1

@@ -1,0 +1,207 @@
+"""Strain-controlled uniaxial compaction (paper Sec. 2, Fig. 5; PHYSICS.md §8).
+
+The piston moves down at constant speed until the solid fraction reaches a target (or σ̃_y a
+cap); series.csv records the principal stresses σ̃_x = σ_xx r/F_c and σ̃_y = σ_yy r/F_c (total:
+contact and kinetic parts). The claim is σ_x ∝ σ_y. The series is averaged in blocks (window
+`block` rows) to tame the rigid-particle stress noise; σ̃_x = k σ̃_y is fitted through the
+origin on the blocks with σ̃_y above `stress_min` (the compaction regime, beyond the
+crossover). Uncertainty of k: the fit error, the spread between seeds, and the difference
+between the fits on the lower and the upper half of the σ̃_y range. A log-log slope of σ̃_x
+against σ̃_y near 1 is the proportionality test independent of the prefactor.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import fits, plots, scenario_toml
+from .. import report as report_mod
+from ..report import Claim, Report, fmt, verdict
+from ..runs import RunSpec
+from . import common
+
+
+def settings(quick: bool) -> dict:
+    return {
+        "count": 60 if quick else 1000,
+        "aspect_ratio": 1.0,
+        "seeds": [1, 2] if quick else [1, 2, 3, 4],
+        "velocities": [0.1] if quick else [0.02, 0.05, 0.1],
+        "final_solid_fraction": 0.75,
+        "max_stress": 30.0 if quick else 100.0,
+        "block": 10,  # rows of series.csv (output.series_interval each) per average
+        "stress_min": 1e-2,
+    }
+
+
+def plan(quick: bool) -> list[RunSpec]:
+    s = settings(quick)
+    specs = []
+    h = common.deposit_height(s["count"], s["aspect_ratio"])
+    for v in s["velocities"]:
+        for seed in s["seeds"]:
+            packing = common.ballistic(s["count"], s["aspect_ratio"], seed, 1.0)
+            sc = scenario_toml.merge(
+                common.PHYSICS,
+                packing,
+                {
+                    "protocol": {
+                        "kind": "strain",
+                        "velocity": v,
+                        "final_solid_fraction": s["final_solid_fraction"],
+                        "max_stress": s["max_stress"],
+                        "max_time": 2.0 * h / v,
+                    },
+                    "solver": {"time_step": common.DT0},
+                    "output": {"series_interval": 0.1, "profile_interval": 0.0},
+                },
+            )
+            specs.append(
+                RunSpec(
+                    f"strain_v{v:g}_s{seed}",
+                    sc,
+                    cost=s["count"] * h / v,
+                    meta={"seed": seed, "velocity": v},
+                )
+            )
+    return specs
+
+
+def blocks(series: dict[str, np.ndarray], n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Block means of σ̃_y, σ̃_x and ν over n consecutive rows."""
+    m = (series["sigma_tilde_y"].size // n) * n
+    f = lambda a: a[:m].reshape(-1, n).mean(axis=1)  # noqa: E731
+    return f(series["sigma_tilde_y"]), f(series["sigma_tilde_x"]), f(series["nu"])
+
+
+def run(ctx: common.Context) -> dict:
+    specs = plan(ctx.quick)
+    ctx.execute(specs, "strain")
+    return analyse(ctx, specs)
+
+
+def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
+    specs = specs or plan(ctx.quick)
+    s = settings(ctx.quick)
+    loaded, notes = common.load(ctx, specs)
+    rep = Report("Strain-controlled compaction: σ_x against σ_y (paper Fig. 5)")
+    results = []
+    for spec in specs:
+        r = loaded.get(spec.id)
+        if r is None:
+            continue
+        sy, sx, nu = blocks(r.series(), s["block"])
+        sel = sy > s["stress_min"]
+        if np.count_nonzero(sel) < 4:
+            notes.append(f"{spec.id}: fewer than 4 blocks with σ̃_y > {s['stress_min']}")
+            continue
+        k, kerr = fits.fit_proportional(sy[sel], sx[sel])
+        # Halves of the σ̃_y range (in log) for the range uncertainty.
+        mid = math.sqrt(sy[sel].min() * sy[sel].max())
+        lo, hi = sel & (sy <= mid), sel & (sy > mid)
+        k_lo = fits.fit_proportional(sy[lo], sx[lo])[0] if np.count_nonzero(lo) >= 2 else math.nan
+        k_hi = fits.fit_proportional(sy[hi], sx[hi])[0] if np.count_nonzero(hi) >= 2 else math.nan
+        pos = sel & (sx > 0)
+        slope = fits.fit_power_law(sy[pos], sx[pos]) if np.count_nonzero(pos) >= 3 else None
+        results.append(
+            {
+                "id": spec.id,
+                "seed": spec.meta["seed"],
+                "velocity": spec.meta["velocity"],
+                "k": k,
+                "k_err": kerr,
+                "k_low_half": k_lo,
+                "k_high_half": k_hi,
+                "loglog_slope": slope.exponent if slope else math.nan,
+                "loglog_slope_err": slope.exponent_err if slope else math.nan,
+                "final_nu": r.nu,
+                "final_sigma_y": float(r.summary["final"]["sigma_tilde_y"]),
+                "sy": sy,
+                "sx": sx,
+                "nu": nu,
+            }
+        )
+    ks = [x["k"] for x in results]
+    k, sd, sem = fits.mean_sd_sem(ks)
+    halves = [abs(x["k_high_half"] - x["k_low_half"]) / 2 for x in results
+              if np.isfinite(x["k_high_half"]) and np.isfinite(x["k_low_half"])]
+    range_err = float(np.mean(halves)) if halves else math.nan
+    fit_err = float(np.mean([x["k_err"] for x in results])) if results else math.nan
+    seed_err = sem if np.isfinite(sem) else fit_err
+    k_err = math.sqrt(sum(e * e for e in (seed_err, range_err) if np.isfinite(e))) if results else math.nan
+    slope, slope_sd, slope_sem = fits.mean_sd_sem([x["loglog_slope"] for x in results])
+
+    figs = []
+    fig, (a1, a2) = plots.new(ncols=2)
+    for i, x in enumerate(results):
+        lab = f"v = {x['velocity']:g}, seed {x['seed']}"
+        a1.plot(x["sy"], x["sx"], plots.MARKERS[i % 8], markersize=3, label=lab,
+                color=plots.COLORS[i % 10])
+        ok = (x["sy"] > 0) & (x["sx"] > 0)
+        a2.loglog(x["sy"][ok], x["sx"][ok], plots.MARKERS[i % 8], markersize=3,
+                  color=plots.COLORS[i % 10])
+    if results:
+        top = max(float(np.max(x["sy"])) for x in results)
+        a1.plot([0, top], [0, k * top], "k-", label=f"σ̃_x = k σ̃_y, k = {fmt(k, k_err)}")
+        a2.loglog([s["stress_min"], top], [k * s["stress_min"], k * top], "k-",
+                  label=f"slope 1; fitted log-log slope {fmt(slope, slope_sem)}")
+    a1.set_xlabel("σ̃_y")
+    a1.set_ylabel("σ̃_x")
+    a1.legend(fontsize=6)
+    a2.set_xlabel("σ̃_y")
+    a2.set_ylabel("σ̃_x")
+    a2.legend(fontsize=6)
+    plots.save(fig, ctx.out, "strain_fig5")
+    figs.append(("strain_fig5", "Principal stresses in strain-controlled compaction (block "
+                 "means), linear and log-log (paper Fig. 5)."))
+
+    rep.add(
+        f"N = {s['count']}, L_y/L_x = {s['aspect_ratio']:g}, piston speeds "
+        f"{', '.join(f'{v:g}' for v in s['velocities'])}, seeds {s['seeds']}; until ν = "
+        f"{s['final_solid_fraction']} or σ̃_y = {s['max_stress']:g}. Fit on block means "
+        f"({s['block']} rows) with σ̃_y > {s['stress_min']:g}.",
+        "",
+        f"σ̃_x/σ̃_y = k = {fmt(k, k_err)} (seeds ± {seed_err:.2g}, range halves ± "
+        f"{range_err:.2g}); log-log slope of σ̃_x against σ̃_y = {fmt(slope, slope_sem)}.",
+        "",
+    )
+    rep.table(
+        ["run", "k", "k (lower half)", "k (upper half)", "log-log slope", "final ν", "final σ̃_y"],
+        [
+            [x["id"], fmt(x["k"], x["k_err"]), f"{x['k_low_half']:.3f}", f"{x['k_high_half']:.3f}",
+             fmt(x["loglog_slope"], x["loglog_slope_err"]), f"{x['final_nu']:.3f}",
+             f"{x['final_sigma_y']:.3g}"]
+            for x in results
+        ],
+    )
+    for name, cap in figs:
+        rep.figure(name, cap)
+    if notes:
+        rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
+    rep.claim(
+        Claim(
+            "Strain control: σ_x ∝ σ_y (Fig. 5)",
+            "proportional (log-log slope 1)",
+            f"k = {fmt(k, k_err)}, log-log slope {fmt(slope, slope_sem)}",
+            "strain_fig5",
+            verdict(slope, slope_sem if np.isfinite(slope_sem) else 0.0, 1.0, 0.05),
+            "slope tested against 1 ± 0.05",
+        )
+    )
+    summary = {
+        "study": "strain",
+        "quick": ctx.quick,
+        "sigma_ratio": k,
+        "sigma_ratio_err": k_err,
+        "sigma_ratio_err_seeds": seed_err,
+        "sigma_ratio_err_range": range_err,
+        "loglog_slope": slope,
+        "loglog_slope_err": slope_sem,
+        "runs_detail": [{k2: v for k2, v in x.items() if k2 not in ("sy", "sx", "nu")} for x in results],
+        "runs": common.wall_times(loaded),
+        "notes": notes,
+    }
+    report_mod.write(ctx.out, rep, summary)
+    return summary

@@ -1,0 +1,65 @@
+// The Python analysis package (analysis/compacta_analysis, docs/studies.md) is part of the
+// specification of compacta's results: its unit tests check that the fits recover known
+// exponents and crossovers from noisy synthetic data, the front-theory helpers (paper Eqs. 8,
+// 11, 13-17, 20, 24) reproduce hand values, fronts are found in synthetic profiles, and the
+// study runner skips finished runs and resumes interrupted ones (with a fake compacta). No
+// simulation is run here.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace compacta {
+namespace {
+
+// Runs `python -m unittest discover` on analysis/tests with the package on PYTHONPATH;
+// returns the exit status of the shell command.
+int run_python_unit_tests(const std::string& pattern) {
+  const std::filesystem::path source = COMPACTA_SOURCE_DIR;
+  const std::filesystem::path analysis = source / "analysis";
+  const std::string command = "cd \"" + analysis.string() + "\" && PYTHONPATH=\"" +
+                              analysis.string() + "\" MPLBACKEND=Agg \"" + COMPACTA_PYTHON +
+                              "\" -m unittest discover -s tests -t tests -p '" + pattern + "' 2>&1";
+  return std::system(command.c_str());
+}
+
+bool python_has_the_packages() {
+  const std::string command = std::string("\"") + COMPACTA_PYTHON +
+                              "\" -c 'import numpy, scipy, matplotlib' >/dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+// A missing package is a broken installation, not a reason to skip: the studies need them.
+class AnalysisPackage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(python_has_the_packages())
+        << COMPACTA_PYTHON
+        << " lacks numpy, scipy or matplotlib (Debian: python3-numpy python3-scipy "
+           "python3-matplotlib, see scripts/install-deps.sh)";
+  }
+};
+
+TEST_F(AnalysisPackage, FitsRecoverKnownExponentsAndCrossovers) {
+  EXPECT_EQ(run_python_unit_tests("test_fits.py"), 0);
+}
+
+TEST_F(AnalysisPackage, FrontTheoryHelpersMatchHandValues) {
+  EXPECT_EQ(run_python_unit_tests("test_theory.py"), 0);
+}
+
+TEST_F(AnalysisPackage, FrontsAreFoundInSyntheticProfiles) {
+  EXPECT_EQ(run_python_unit_tests("test_fronts.py"), 0);
+}
+
+TEST_F(AnalysisPackage, RunnerSkipsFinishedAndResumesInterruptedRuns) {
+  EXPECT_EQ(run_python_unit_tests("test_runs.py"), 0);
+}
+
+TEST_F(AnalysisPackage, ShockStudyRecoversTheLawOfAFakeCompacta) {
+  EXPECT_EQ(run_python_unit_tests("test_pipeline.py"), 0);
+}
+
+}  // namespace
+}  // namespace compacta

@@ -28,8 +28,12 @@ test: test-release test-asan
 test-slow: build
 	ctest --preset slow
 
+# The main job on the built-in default: shock compaction of a 300-disk cohesive ballistic
+# deposit (examples/shock.toml) into out/demo, replaced on every `make demo`.
 demo: build
-	./build/release/apps/compacta-demo
+	rm -rf out/demo
+	./build/release/apps/compacta run examples/shock.toml --out out/demo
+	@echo 'results: out/demo/summary.json, out/demo/final.png, out/demo/series.csv'
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

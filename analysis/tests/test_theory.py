@@ -130,6 +130,14 @@ class Laws(unittest.TestCase):
         self.assertAlmostEqual(float(laws.masteau(1.0, 0.5, 1.0)), 1 / 3, places=14)
         self.assertAlmostEqual(float(laws.masteau(0.0, 0.7, 1.0)), 0.7, places=14)
 
+    def test_masteau_with_a_2_is_kawakita_with_another_stress_scale(self):
+        import numpy as np
+
+        E0, s_star = 0.65, 0.3
+        sigma = np.geomspace(1e-3, 1e3, 13)
+        np.testing.assert_allclose(laws.masteau(sigma, E0, s_star, 2.0),
+                                   laws.kawakita(sigma, E0, s_star * (1 - E0) / E0), rtol=1e-12)
+
     def test_porosity_and_volume_excess_are_inverse(self):
         E = laws.porosity_from_volume_excess(0.25, 0.16)
         self.assertAlmostEqual(float(laws.volume_excess_from_porosity(E, 0.16)), 0.25, places=14)

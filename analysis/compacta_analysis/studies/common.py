@@ -12,12 +12,13 @@ scale than F_c/r, so velocities scale as √(σ/ρ) (Eq. 11) and times as 1/√�
   v·Δt stays what it is at σ̃ = 1 (≈ d_c). A fixed Δt lets v·Δt grow as √σ̃ beyond the cohesion
   range, where a too large Δt raises the effective cohesion (PHYSICS.md §5); the convergence
   study checks both rules.
-- rest criteria: piston speed < 10⁻² √σ̃ and kinetic energy per particle < 10⁻⁴ σ̃ F_c r during
-  σ̃^(−1/2) time units (200 steps for σ̃ ≥ 1): thresholds scaled with the velocity, energy and
-  time scales, far below their values during the compaction, but above the residual jitter
-  of a jammed packing (solver at its sweep cap, piston jitter 10⁻⁴…10⁻³) and the energy of
-  freed disks that keep spinning in their pores. compacta's defaults (10⁻⁴, 10⁻⁸) are never
-  met then, and met too early at low stress, before the piston has started.
+- rest criteria: piston speed < 10⁻² √σ̃ during 5 σ̃^(−1/2) time units (1000 steps for
+  σ̃ ≥ 1), no kinetic-energy criterion. Scaled with the velocity and time scales, far below the
+  compaction speed but above the residual jitter of a jammed packing (solver at its sweep cap:
+  piston jitter 10⁻⁴…10⁻³). compacta's defaults (speed 10⁻⁴, E_kin 10⁻⁸ F_c r per disk) are never
+  met at high stress, are met at low stress before the piston has started, and the energy
+  criterion is never met once a disk freed in a pore keeps spinning (it has no contact, so no
+  rolling friction stops it).
 - solver tolerance ε = 10⁻⁴ (relative impulse change), at most 1000 sweeps per step.
 - max_time: a run that creeps on longer stops with status "time_limit" (kept and flagged).
 """
@@ -57,16 +58,16 @@ def time_step(sigma: float, dt0: float = DT0) -> float:
 
 
 def rest_settings(sigma: float) -> dict[str, float]:
-    """Rest criteria of a shock at σ̃ (see the module text): piston speed below 1 % of √σ̃ (the
-    plateau speed is ≈ 1.3 √σ̃, Eq. 11) and kinetic energy per disk below 10⁻⁴ σ̃ (≈ 3·10⁴
-    below its value during the compaction, ≈ 2.7 σ̃), both during σ̃^(−1/2) time units. Once the
-    packing is jammed the solver's residual makes the piston jitter at 10⁻⁴…10⁻³ and a few
-    freed disks keep spinning in their pores (no contact, no rolling friction), so tighter
-    thresholds are never met and the run creeps on to max_time without changing ν."""
+    """Rest criteria of a shock at σ̃ (see the module text): the piston speed stays below 1 % of
+    √σ̃ (the plateau speed is ≈ 1.3 √σ̃, Eq. 11) for 5 σ̃^(−1/2) time units (1000 steps at
+    σ̃ ≥ 1). No kinetic-energy criterion: a disk freed in a pore keeps its spin for ever (no
+    contact, hence no rolling friction), with an energy that depends on the history (up to
+    10⁻² σ̃ per disk seen), so any energy threshold either misses real motion or is never met;
+    the volume, which is what the study measures, changes only with the piston."""
     return {
-        "rest_energy": 1e-4 * sigma,
+        "rest_energy": 1e12,
         "rest_velocity": 1e-2 * math.sqrt(sigma),
-        "rest_time": sigma**-0.5,
+        "rest_time": 5.0 * sigma**-0.5,
     }
 
 
@@ -103,11 +104,7 @@ def infinite_stress_limit(packing: dict[str, Any], max_time: float, cohesion: fl
     rest criteria are those of σ = 1 (compacta scales rest_energy by F_c r)."""
     sc = shock(packing, 1.0, max_time)
     return scenario_toml.merge(
-        sc,
-        {
-            "particles": {"cohesion_force": cohesion},
-            "protocol": {"stress": 1.0 / cohesion, "rest_energy": 1e-4 / cohesion},
-        },
+        sc, {"particles": {"cohesion_force": cohesion}, "protocol": {"stress": 1.0 / cohesion}}
     )
 
 

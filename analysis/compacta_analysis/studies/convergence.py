@@ -131,28 +131,36 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     rep.figure("convergence", "Final volume excess against the time step (left; Δt = f·Δt(σ̃), "
                "open marker: fixed Δt_0) and the solver tolerance (right).")
 
-    # Verdict per stress: the change from the default to the finest Δt and ε, in seed errors.
+    # Verdict per stress: the change from the default to the finest Δt and ε, paired by seed
+    # (same packing), against the standard error of the paired differences.
     checks = []
     for x in s["stresses"]:
         sid = common.sigma_id(x)
-        ref = stats[f"{sid}_dt1"]
-        for other in (f"{sid}_dt{min(s['dt_factors']):g}", f"{sid}_eps{min(s['tolerances']):g}"):
-            o = stats[other]
-            err = math.hypot(ref["E_sem"] or 0, o["E_sem"] or 0)
-            d = o["E_mean"] - ref["E_mean"]
-            checks.append({"sigma": x, "variant": other, "change": d, "error": err,
-                           "relative": d / ref["E_mean"] if ref["E_mean"] else math.nan})
-    rep.add("Change of the mean Ẽ from the default settings to the finest Δt and ε:", "")
-    rep.table(["σ̃", "variant", "ΔẼ", "combined sem", "relative"],
-              [[f"{c['sigma']:g}", c["variant"], f"{c['change']:+.4f}", f"{c['error']:.4f}",
-                f"{100 * c['relative']:+.1f} %"] for c in checks])
-    ok = all(abs(c["change"]) <= 2 * c["error"] or abs(c["relative"]) < 0.05 for c in checks
-             if np.isfinite(c["change"]))
-    rep.claim(Claim("Results converged in Δt and ε (PHYSICS.md §5)", "required",
-                    "largest relative change " + (f"{100 * max(abs(c['relative']) for c in checks):.1f} %"
-                                                  if checks else "n/a"),
-                    "convergence", "agrees" if ok else "disagrees",
-                    "converged: change within 2 sem of the seeds or below 5 %"))
+        ref = dict((v[0], v[1]) for v in table.get(f"{sid}_dt1", []))
+        for other in (f"{sid}_dt{min(s['dt_factors']):g}", f"{sid}_eps{min(s['tolerances']):g}",
+                      *( [f"{sid}_dtfixed"] if f"{sid}_dtfixed" in stats else [])):
+            pairs = [(ref[v[0]], v[1]) for v in table.get(other, []) if v[0] in ref]
+            d, dsd, dsem = fits.mean_sd_sem([b - a for a, b in pairs])
+            m_ref = float(np.mean([a for a, _ in pairs])) if pairs else math.nan
+            checks.append({"sigma": x, "variant": other, "pairs": len(pairs), "change": d,
+                           "error": dsem, "relative": d / m_ref if m_ref else math.nan,
+                           "sd_seeds": stats[f"{sid}_dt1"]["E_sd"]})
+    rep.add("Change of Ẽ from the default settings (Δt(σ̃), ε = 10⁻⁴) to the finest Δt and ε "
+            "and to a fixed Δt_0, paired by seed (same packing); compared with the seed-to-seed "
+            "standard deviation of Ẽ at the default settings:", "")
+    rep.table(["σ̃", "variant", "seeds", "mean ΔẼ ± sem", "relative", "seed sd of Ẽ"],
+              [[f"{c['sigma']:g}", c["variant"], c["pairs"], fmt(c["change"], c["error"]),
+                f"{100 * c['relative']:+.1f} %", f"{c['sd_seeds']:.3g}"] for c in checks])
+    finite = [c for c in checks if np.isfinite(c["change"])]
+    ok = all(abs(c["change"]) <= 2 * (c["error"] if np.isfinite(c["error"]) else 0)
+             or abs(c["change"]) <= 0.5 * c["sd_seeds"] for c in finite)
+    worst = max(finite, key=lambda c: abs(c["change"]), default=None)
+    rep.claim(Claim(
+        "Results converged in Δt and ε (PHYSICS.md §5)", "required",
+        (f"largest paired change {worst['change']:+.3f} ({worst['variant']}, σ̃ = {worst['sigma']:g})"
+         f" against a seed sd of {worst['sd_seeds']:.3f}") if worst else "n/a",
+        "convergence", "agrees" if ok else "disagrees",
+        "converged: within 2 sem of the paired differences or below half the seed-to-seed sd"))
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
     summary = {"study": "convergence", "quick": ctx.quick, "variants": stats, "checks": checks,

@@ -27,7 +27,7 @@ import numpy as np
 
 from .. import fronts, plots, theory
 from .. import report as report_mod
-from ..report import Claim, Report, fmt, verdict
+from ..report import Claim, Report, fmt
 from ..runs import RunSpec
 from . import common
 

@@ -96,7 +96,7 @@ def analyse(ctx: common.Context, shock_s: dict, qs_s: dict) -> dict:
             xs = np.geomspace(d["sigma"].min(), d["sigma"].max(), 200)
             for i, key in enumerate(LAW_ORDER):
                 lf = f[key]
-                ax.plot(xs, lf.model(xs), "-", color=plots.COLORS[i],
+                ax.plot(xs, lf.model(xs), "--" if key == "masteau" else "-", color=plots.COLORS[i],
                         label=f"{lf.name} (rms {lf.rms_log10:.3f})")
                 ar.plot(d["sigma"], lf.residuals, plots.MARKERS[i] + "-", color=plots.COLORS[i],
                         markersize=3)
@@ -123,7 +123,9 @@ def analyse(ctx: common.Context, shock_s: dict, qs_s: dict) -> dict:
             par = ", ".join(f"{k} = {fmt(v, lf.errors.get(k))}" for k, v in lf.params.items())
             rows.append([d["label"], lf.name, par, f"{lf.rms_log10:.4f}"])
     rep.add("Fits minimise the squared residuals of log10 E over all stresses; E_0 is the "
-            "measured initial porosity.", "")
+            "measured initial porosity. Masteau's law with a = 2 is Kawakita's with another "
+            "stress scale: both read E = E_0/(1 + c σ̃) (σ̃*_Kawakita = σ̃*_Masteau (1 − E_0)/E_0), "
+            "so their fits coincide (dashed over full line).", "")
     rep.table(["data", "law", "parameters", "rms log10 residual"], rows)
     for name, cap in figs:
         rep.figure(name, cap)

@@ -38,7 +38,7 @@ def settings(quick: bool) -> dict:
         "stress_start": 1e-4,
         "stress_end": 10**1.5 if quick else 1e3,
         "levels": 17 if quick else 43,  # 3 (6) levels per decade
-        "level_time": 50.0 if quick else 600.0,
+        "level_time": 100.0 if quick else 600.0,
     }
 
 

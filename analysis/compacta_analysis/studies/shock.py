@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import fits, plots
+from .. import report as report_mod
 from ..report import Claim, Report, fmt, verdict
 from ..runs import RunSpec
 from . import common
@@ -226,8 +227,6 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     rep = Report("Shock compaction of ballistic deposits (paper Fig. 6)")
     if not cs:
         rep.add("No finished runs.", "", *[f"- {n}" for n in notes])
-        from .. import report as report_mod
-
         report_mod.write(ctx.out, rep, {"study": "shock", "notes": notes})
         return {"study": "shock", "notes": notes}
 
@@ -425,8 +424,6 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         "runs": common.wall_times(loaded),
         "notes": notes,
     }
-    from .. import report as report_mod
-
     report_mod.write(ctx.out, rep, summary)
     return summary
 

@@ -16,6 +16,7 @@ from . import common, convergence, fractal, front, laws, quasistatic, shock, str
 
 def run(ctx: common.Context) -> dict:
     results, times = {}, {}
+    previous = common.read_study_summary(ctx.out) or {}
 
     def step(name, module, **options):
         t = time.monotonic()
@@ -40,7 +41,10 @@ def run(ctx: common.Context) -> dict:
         for c in r.get("claims", []) if isinstance(r, dict) else []:
             rep.claim(report_mod.Claim(**{**c, "figure": f"{name}/{c['figure']}"}))
     rep.add("Each study's own report: " + ", ".join(f"[{n}]({n}/report.md)" for n in results), "")
-    rep.add("Wall time per study: " + ", ".join(f"{n} {t:.0f} s" for n, t in times.items()), "")
+    if ctx.analyse_only and previous.get("wall_time_s"):
+        times = previous["wall_time_s"]  # keep the times of the call that ran the studies
+    rep.add("Wall time per study (runs and analysis): "
+            + ", ".join(f"{n} {t:.0f} s" for n, t in times.items()), "")
     headline = {
         "beta": results["shock"].get("beta"),
         "beta_err": results["shock"].get("beta_err"),

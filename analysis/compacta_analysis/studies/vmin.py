@@ -121,7 +121,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     )
     rep.table(
         ["run", "σ̃", "final piston height", "final ν", "(h − h_Vmin)/h_Vmin"],
-        [[f"shock", f"{sg:g}", f"{h:.3f}", f"{nu:.4f}", f"{(h - h_vmin) / h_vmin:.3f}"]
+        [["shock", f"{sg:g}", f"{h:.3f}", f"{nu:.4f}", f"{(h - h_vmin) / h_vmin:.3f}"]
          for sg, h, nu in sorted(finals)]
         + [[f"V_min ({st})", f"{sg:g}", f"{h:.3f}", f"{nu:.4f}", "0 (reference)"]
            for sg, h, nu, t, st in vfinal],
@@ -158,13 +158,21 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
             + ("" if not gap or gap[-1][1] < 0.02 else "; a gap remains at the largest σ̃"),
         )
     )
+    # The physics claim is tested with Δt ∝ σ̃^(−1/2) (the same discrete problem); with a fixed
+    # Δt_0 the spread measures the time-step effect and is reported next to it.
+    ref = [v[2] for v in vfinal if v[0] == 1.0]
+    same = ref + [v for _, v in vscaled]
+    spread_scaled = (max(same) - min(same)) / float(np.mean(same)) if len(same) > 1 else math.nan
     rep.claim(
         Claim(
             "V_min independent of the stress of the V_min run",
             "no stress scale without cohesion",
-            f"ν_max = {fmt(nm, nsd, 4)} at σ̃ = {', '.join(f'{v[0]:g}' for v in vfinal)}",
+            "ν_max = " + ", ".join(f"{v:.4f}" for v in same)
+            + f" at σ̃ = 1, {', '.join(f'{sg:g}' for sg, _ in vscaled)} with Δt ∝ σ̃^(−1/2) "
+            f"(spread {100 * spread_scaled:.2f} %); with a fixed Δt_0: spread "
+            f"{100 * rel_spread:.2f} %",
             "vmin_fig9",
-            "agrees" if np.isfinite(rel_spread) and rel_spread < 0.01 else "disagrees",
+            "agrees" if np.isfinite(spread_scaled) and spread_scaled < 0.01 else "disagrees",
             "relative spread < 1 %",
         )
     )
@@ -174,6 +182,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         "nu_max": nm,
         "nu_max_sd": nsd,
         "nu_max_relative_spread": rel_spread,
+        "nu_max_relative_spread_dt_scaled": spread_scaled,
         "shock_final": [{"sigma": a, "piston_y": b, "nu": c} for a, b, c in sorted(finals)],
         "vmin_final": [{"sigma": a, "piston_y": b, "nu_max": c, "time": d, "status": e}
                        for a, b, c, d, e in vfinal],

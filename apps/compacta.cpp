@@ -56,14 +56,14 @@ int main(int argc, char** argv) {
   run->add_option("--resume", resume_dir, "continue the interrupted run in this folder");
   run->footer(keys);
 
-  std::vector<std::string> study_args;
   auto* study = app.add_subcommand(
       "study",
       "run a study of the paper (shock, quasistatic, strain, vmin, front, fractal, laws, "
       "convergence) and write its data, figures and report; see docs/studies.md");
-  study->allow_extras();
+  // Everything after `study` goes to the analysis package unchanged and in order (a
+  // positional option here would take the name and reorder it behind the flags).
   study->prefix_command();
-  study->add_option("args", study_args, "NAME --out DIR [--quick] [--jobs N] ...");
+  study->footer("usage: compacta study NAME --out DIR [--quick] [--jobs N] [--analyse-only]");
 
   std::string check_path;
   auto* check = app.add_subcommand("check", "validate a scenario without running it");
@@ -77,9 +77,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (study->parsed()) {
-      std::vector<std::string> rest = study->remaining();
-      study_args.insert(study_args.end(), rest.begin(), rest.end());
-      return run_study(study_args);
+      return run_study(study->remaining());
     }
     if (check->parsed()) {
       const Scenario s = read_scenario(check_path);

@@ -207,6 +207,25 @@ KineticEnergy kinetic_energy(const World& world, const scenes::CompactionBox& bo
   return e;
 }
 
+double packing_kinetic_energy(const World& world, const scenes::CompactionBox& box) {
+  std::vector<char> touching(world.body_count(), 0);
+  for (const ContactView& c : world.contacts()) {
+    if (!c.neck && (c.state & kClosed) == 0) continue;
+    touching[c.a.index] = 1;
+    touching[c.b.index] = 1;
+  }
+  double e = 0.0;
+  for (const BodyId d : box.disks) {
+    const Vec2 v = world.velocity(d);
+    e += 0.5 * world.mass(d) * dot(v, v);
+    if (touching[d.index]) {
+      const double w = world.angular_velocity(d);
+      e += 0.5 * world.inertia(d) * w * w;
+    }
+  }
+  return e;
+}
+
 Momentum momentum(const World& world, const scenes::CompactionBox& box) {
   Momentum p;
   for (const BodyId d : box.disks) p.disks += world.mass(d) * world.velocity(d);

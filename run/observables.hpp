@@ -120,6 +120,12 @@ struct KineticEnergy {
 };
 KineticEnergy kinetic_energy(const World& world, const scenes::CompactionBox& box);
 
+// The kinetic energy that can still change the packing [force·length]: the translational
+// energy of every disk plus the rotational energy of the disks that touch a body (a closed
+// contact or a neck). A disk spinning alone in a pore keeps its spin for ever (no torque
+// reaches it) and moves nothing; the rest criterion of the runner must not wait for it.
+double packing_kinetic_energy(const World& world, const scenes::CompactionBox& box);
+
 struct Momentum {
   Vec2 disks{};           // Σ m_i v_i [mass·length/time]
   double piston_y = 0.0;  // M_p v_p [mass·length/time]

@@ -93,6 +93,12 @@ class Run {
   int loop();
   void begin_protocol();
   bool step_protocol();  // false when the run is over
+  // The stress the particles must carry at rest [force/length]: the applied stress plus the
+  // piston's weight per length.
+  double piston_load() const {
+    return st_.applied_stress +
+           s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
+  }
   void after_step(double piston_y_before);
   bool diverged(std::string& why) const;
   void write_series_row();
@@ -294,12 +300,21 @@ bool Run::step_protocol() {
   // Only what the protocol decides on, every step: kinetic energy, piston velocity, ν, and the
   // stress on the piston. The full Measurement is taken for outputs.
   const double n = static_cast<double>(box_.disks.size());
-  const double kinetic = kinetic_energy(*world_, box_).disks();
   const double piston_vy = world_->velocity(box_.piston).y;
   const double nu = solid_fraction(*world_, box_);
-  const bool quiet =
-      kinetic / n < p.rest_energy * s_.particles.cohesion_force * s_.packing.radius &&
-      std::abs(piston_vy) < p.rest_velocity;
+  // At rest (docs/formats.md, protocol.rest_*): the packing does not move, the solver met its
+  // tolerance (forces of a capped step are not a solution) and the piston is held by the
+  // particles with the applied stress. A kinetic criterion alone accepts a still packing whose
+  // forces are far from balance.
+  const bool still = std::abs(piston_vy) < p.rest_velocity && world_->last_step().converged &&
+                     packing_kinetic_energy(*world_, box_) / n <
+                         p.rest_energy * s_.particles.cohesion_force * s_.packing.radius;
+  const double load = piston_load();
+  const double stress_floor = 1e-3 * s_.particles.cohesion_force / s_.packing.radius;
+  const bool balanced =
+      p.kind == ProtocolKind::strain || std::abs(piston_contact_stress(*world_, box_) - load) <=
+                                            p.rest_stress_tolerance * std::max(load, stress_floor);
+  const bool quiet = still && balanced;
   st_.quiet_steps = quiet ? st_.quiet_steps + 1 : 0;
   const std::uint64_t rest_steps = std::max<std::uint64_t>(1, steps_for(p.rest_time, s_.time_step));
   const bool at_rest = st_.quiet_steps >= rest_steps;
@@ -465,6 +480,10 @@ void Run::write_summary(const char* status) {
   f["sigma_tilde_x"] = m.sigma_xx * scale;
   f["sigma_tilde_y"] = m.sigma_yy * scale;
   f["sigma_tilde_piston"] = m.sigma_piston * scale;
+  // σ on the piston over the load it must carry at rest (1 when balanced; null without load).
+  f["piston_balance"] =
+      piston_load() > 0 ? nlohmann::ordered_json(m.sigma_piston / piston_load()) : nullptr;
+  f["last_step_converged"] = world_->last_step().converged;
   f["z"] = m.z;
   f["z_no_rattlers"] = m.z_no_rattlers;
   f["necks"] = m.necks;

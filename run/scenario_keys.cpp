@@ -236,7 +236,12 @@ std::vector<ScenarioKey> make_keys() {
   k.push_back(real(
       "protocol.rest_velocity", "length/time", "at rest: |piston velocity| below",
       [](Scenario& s) -> double& { return s.protocol.rest_velocity; }, 0.0, kInf, true));
-  k.push_back(real("protocol.rest_time", "time", "at rest: both criteria hold this long",
+  k.push_back(real(
+      "protocol.rest_stress_tolerance", "1",
+      "at rest: |piston stress - applied| / applied below (shock, vmin, quasi-static)",
+      [](Scenario& s) -> double& { return s.protocol.rest_stress_tolerance; }, 0.0, kInf, true));
+  k.push_back(real("protocol.rest_time", "time",
+                   "at rest: converged steps and every criterion above hold this long",
                    [](Scenario& s) -> double& { return s.protocol.rest_time; }));
   k.push_back(real(
       "solver.time_step", "time", "time step dt",

@@ -209,6 +209,26 @@ TEST(Kinetic, FreeGasStressEnergyAndMomentumAreTheSums) {
   EXPECT_DOUBLE_EQ(mom.piston_y, -0.5);
 }
 
+TEST(Kinetic, RestEnergyLeavesOutTheSpinOfADiskThatTouchesNothing) {
+  // Disk A lands on the floor (a closed contact), disk B floats free under a piston that
+  // moves away. Both are then set spinning in place: A's spin counts (friction at its contact
+  // can move the packing), B's does not (no torque ever reaches it).
+  World world(periodic_settings(40.0));
+  const scenes::CompactionBox box = scenes::make_compaction_box(
+      world, std::vector<Vec2>{{5, 1}, {20, 6}}, {.density = 1.0, .piston_stress = 0.0});
+  world.set_velocity(box.disks[0], {0.0, -1.0}, 0.0);
+  world.set_velocity(box.piston, {0.0, 1.0}, 0.0);
+  world.step();
+  world.set_velocity(box.disks[0], {0.0, 0.0}, 2.0);
+  world.set_velocity(box.disks[1], {0.0, 0.0}, 3.0);
+  const double m = kPi;  // r = 1, ρ = 1
+  EXPECT_DOUBLE_EQ(kinetic_energy(world, box).disks(), 0.25 * m * (4.0 + 9.0));
+  EXPECT_DOUBLE_EQ(packing_kinetic_energy(world, box), 0.25 * m * 4.0);
+  // Translation counts whether or not the disk touches anything.
+  world.set_velocity(box.disks[1], {0.5, 0.0}, 3.0);
+  EXPECT_DOUBLE_EQ(packing_kinetic_energy(world, box), 0.25 * m * 4.0 + 0.5 * m * 0.25);
+}
+
 TEST(Kinetic, DimensionlessStressAndVolumeExcessFollowTheirDefinitions) {
   EXPECT_DOUBLE_EQ(dimensionless_stress(3.0, 0.5, 2.0), 0.75);  // σ̃ = σ r/F_c (paper Eq. 3)
   const Tensor2 t = dimensionless_stress(Tensor2{1.0, 2.0, 3.0, 4.0}, 0.5, 2.0);

@@ -120,6 +120,40 @@ TEST(Runner, ShockRunComesToRestUnderThePistonStressAndWritesEveryOutput) {
   EXPECT_EQ(write_scenario(back), read_file(dir / "scenario.toml"));
 }
 
+TEST(Runner, AStillPackingWhoseSolverStopsAtTheSweepCapIsNotAtRest) {
+  // Forces of a step stopped at max_sweeps are no solution: however still the packing, the
+  // run must not call it at rest (it ends at max_time, flagged), and the summary says the
+  // stress balance it reached.
+  const fs::path dir = fresh_dir("capped");
+  Scenario s = small_scenario(ProtocolKind::shock);
+  s.solver.tolerance = 1e-12;  // never met on a statically indeterminate pile
+  s.solver.max_sweeps = 50;
+  s.protocol.max_time = 8.0;
+  s.protocol.rest_energy = 1e12;  // the kinetic criteria alone would stop at once
+  s.protocol.rest_velocity = 1e12;
+  ASSERT_EQ(run_scenario(s, quiet_options(dir)), kRunOk);
+  const auto j = read_json(dir / "summary.json");
+  EXPECT_FALSE(j["at_rest"].get<bool>());
+  EXPECT_FALSE(j["final"]["last_step_converged"].get<bool>());
+  EXPECT_NEAR(j["time"].get<double>(), 8.0, 0.02);
+}
+
+TEST(Runner, ARestingRunCarriesThePistonLoad) {
+  // At rest the particles hold the piston with the applied stress (piston_balance = 1 within
+  // rest_stress_tolerance), and the run gets there well before max_time.
+  const fs::path dir = fresh_dir("balance");
+  Scenario s = small_scenario(ProtocolKind::shock);
+  s.solver.tolerance = 1e-6;
+  s.solver.max_sweeps = 5000;
+  s.protocol.rest_stress_tolerance = 1e-3;
+  ASSERT_EQ(run_scenario(s, quiet_options(dir)), kRunOk);
+  const auto j = read_json(dir / "summary.json");
+  ASSERT_TRUE(j["at_rest"].get<bool>());
+  EXPECT_NEAR(j["final"]["piston_balance"].get<double>(), 1.0, 1e-3);
+  EXPECT_TRUE(j["final"]["last_step_converged"].get<bool>());
+  EXPECT_LT(j["time"].get<double>(), 0.9 * s.protocol.max_time);
+}
+
 TEST(Runner, EnergyBooksBalance) {
   // Energy bookkeeping (PHYSICS.md §7): dissipated = piston work − kinetic energy gained. For a
   // force-driven piston that ends at rest the work it does on the particles is F |Δy| minus the

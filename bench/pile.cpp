@@ -2,6 +2,7 @@
 // `steps` steps, the last `timed` timed, each stage on its own clock (staged_step.hpp).
 //   compacta-bench-pile [--count 10000] [--steps 1500] [--timed 500] [--sweeps 8]
 //                       [--method gauss_seidel|colored] [--threads 1] [--order ...]
+//                       [--width 100] [--trace K]
 //   compacta-bench-pile --check [--count 1000] [--steps 200]   staged step == World::step?
 // Prints one line of key=value pairs. "contacts" are the touching (closed) contacts, as Box2D
 // counts manifold points; "rows" are all rows of the contact problem (candidate pairs within
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
   ps.threads = args.integer("--threads", 1);
   ps.order = args.order(SweepOrder::random_each_sweep);
   ps.time_step = 1.0 / args.real("--rate", 60.0);
+  ps.width = args.real("--width", ps.width);  // a wider box: the same depth for a larger N
   if (args.flag("--check")) return check(ps, args.integer("--steps", 200));
   // Settling with a converged solve (ε, sweep cap) instead of the fixed sweeps; 0: fixed.
   const double settle_tolerance = args.real("--settle-tolerance", 0.0);
@@ -98,19 +100,9 @@ int main(int argc, char** argv) {
   const int timed = std::clamp(args.integer("--timed", 500), 1, steps);
 
   const long rss_before = rss_kib();
-  const char* start = args.find("--start");  // disk states "x y angle vx vy w" per line
   StagedWorld w = [&] {
     World world(pile_world_settings(ps));
     build_pile(world, ps);
-    if (start) {
-      std::ifstream in(start);
-      for (std::uint32_t d = 0; d < static_cast<std::uint32_t>(ps.count); ++d) {
-        double x, y, a, vx, vy, om;
-        in >> x >> y >> a >> vx >> vy >> om;
-        world.set_velocity({d}, {vx, vy}, om);
-        const_cast<Bodies&>(world.bodies()).pose[d] = {{x, y}, a};
-      }
-    }
     return StagedWorld(world);
   }();
   const int trace = args.integer("--trace", 0);  // print the state every `trace` steps
@@ -158,7 +150,7 @@ int main(int argc, char** argv) {
   const long rss_after = rss_kib();
   const double per_particle = 1024.0 * static_cast<double>(ru.ru_maxrss - rss_before) / ps.count;
   std::printf(
-      "scene=pile N=%d steps=%d timed_steps=%d sweeps=%d method=%s threads=%d order=%s "
+      "scene=pile N=%d width=%g steps=%d timed_steps=%d sweeps=%d method=%s threads=%d order=%s "
       "rows=%.1f contacts_touching=%.1f ms_per_step=%.4f ms_per_step_median=%.4f "
       "cpu_ms_per_step=%.4f solver_ms_per_step=%.4f "
       "contact_updates_per_s_solver=%.4g row_updates_per_s_solver=%.4g "
@@ -167,12 +159,12 @@ int main(int argc, char** argv) {
       "prof_ms_warm_start=%.4f prof_ms_solve=%.4f prof_ms_store=%.4f "
       "mean_height_start_timed=%.5f mean_height_end=%.5f rms_speed_end=%.5f "
       "max_rss_kib=%ld rss_kib_end=%ld bytes_per_particle=%.0f\n",
-      ps.count, steps, timed, ps.sweeps, method_name(ps.method), ps.threads, order_name(ps.order),
-      rows, closed, 1e3 * step_s, sorted[sorted.size() / 2], 1e3 * cpu_s / timed, 1e3 * solve_s,
-      closed * ps.sweeps / solve_s, rows * ps.sweeps / solve_s, closed * ps.sweeps / step_s,
-      1e6 * step_s / closed, 1e3 * t.integrate / timed, 1e3 * t.search / timed,
-      1e3 * t.contacts / timed, 1e3 * t.warm_start / timed, 1e3 * solve_s, 1e3 * t.store / timed,
-      height_start, mean_height(w.bodies()), rms_speed(w.bodies()), ru.ru_maxrss, rss_after,
-      per_particle);
+      ps.count, ps.width, steps, timed, ps.sweeps, method_name(ps.method), ps.threads,
+      order_name(ps.order), rows, closed, 1e3 * step_s, sorted[sorted.size() / 2],
+      1e3 * cpu_s / timed, 1e3 * solve_s, closed * ps.sweeps / solve_s, rows * ps.sweeps / solve_s,
+      closed * ps.sweeps / step_s, 1e6 * step_s / closed, 1e3 * t.integrate / timed,
+      1e3 * t.search / timed, 1e3 * t.contacts / timed, 1e3 * t.warm_start / timed, 1e3 * solve_s,
+      1e3 * t.store / timed, height_start, mean_height(w.bodies()), rms_speed(w.bodies()),
+      ru.ru_maxrss, rss_after, per_particle);
   return 0;
 }

@@ -28,6 +28,7 @@ WorldSettings pile_world_settings(const PileSettings& s) {
   ws.time_step = s.time_step;
   ws.gravity = {0.0, -s.gravity};
   ws.particle_material = {.friction = s.friction};
+  ws.alert_distance = s.alert_distance;
   // A fixed number of sweeps: the rule (M11) is tested only at the cap, which is then reached.
   ws.solver.tolerance = 1e-300;
   ws.solver.min_sweeps = s.sweeps;

@@ -7,6 +7,7 @@
 //       x = −50 + 0.55 + 1.1 col + jx,  y = 0.55 + 1.1 row + jy,
 //     jx, jy uniform in [−0.04, 0.04] from SplitMix64 seed 12345 (x first; u = (z >> 11) 2⁻⁵³);
 //   * Δt = 1/60 and a fixed 8 sweeps per step (Box2D's 8 velocity iterations).
+// compacta's own numerical parameters: the alert distance below, and the solver.
 // The walls are the infinite lines of compacta's WallDef; the peers' finite boxes reach above
 // every disk, so no disk meets their ends.
 #pragma once
@@ -28,6 +29,9 @@ struct PileSettings {
   double gravity = 10.0;
   double time_step = 1.0 / 60.0;
   int sweeps = 8;  // fixed sweeps per step
+  // Lower bound of the alert distance [length]: the engine's default 0.1 is for r = 1, and the
+  // pile's disks have r = 0.5 (0.1 r either way); the step widens it to 4 v_max Δt as needed.
+  double alert_distance = 0.05;
   SolverMethod method = SolverMethod::gauss_seidel;
   int threads = 1;
   SweepOrder order = SweepOrder::random_each_sweep;

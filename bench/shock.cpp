@@ -3,7 +3,7 @@
 //   compacta-bench-shock [--sigma 1] [--count 1000] [--method gauss_seidel|colored]
 //                        [--threads 1] [--order random_each_sweep|random_each_step|fixed]
 //                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]
-//                        [--max-steps 200000]
+//                        [--relaxation 1] [--max-steps 200000]
 // Prints one line of key=value pairs.
 #include <sys/resource.h>
 
@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   bs.solver.method = args.method(SolverMethod::gauss_seidel);
   bs.solver.threads = args.integer("--threads", 1);
   bs.solver.order = args.order(SweepOrder::random_each_sweep);
+  bs.solver.relaxation = args.real("--relaxation", 1.0);
   const int max_steps = args.integer("--max-steps", 200000);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -57,14 +58,14 @@ int main(int argc, char** argv) {
   getrusage(RUSAGE_SELF, &ru);
   const Measurement m = measure(w, scene.box, 0.0);
   std::printf(
-      "scene=shock N=%d sigma_tilde=%g method=%s threads=%d order=%s tolerance=%g "
+      "scene=shock N=%d sigma_tilde=%g method=%s threads=%d order=%s relaxation=%g tolerance=%g "
       "max_sweeps=%d at_rest=%d steps=%llu sim_time=%.3f wall_s=%.3f nu_initial=%.4f "
       "nu_final=%.5f z_final=%.3f sweeps_total=%llu sweeps_mean=%.1f sweeps_median=%d "
       "sweeps_p90=%d sweeps_max=%d steps_at_cap=%llu necks_formed=%llu necks_broken=%llu "
       "max_rss_kib=%ld\n",
       bs.count, bs.stress_tilde, method_name(bs.solver.method), bs.solver.threads,
-      order_name(bs.solver.order), bs.solver.tolerance, bs.solver.max_sweeps, at_rest ? 1 : 0,
-      static_cast<unsigned long long>(r.steps), w.time(),
+      order_name(bs.solver.order), bs.solver.relaxation, bs.solver.tolerance, bs.solver.max_sweeps,
+      at_rest ? 1 : 0, static_cast<unsigned long long>(r.steps), w.time(),
       std::chrono::duration<double>(t1 - t0).count(), nu0, m.nu, m.z,
       static_cast<unsigned long long>(r.sweeps),
       static_cast<double>(r.sweeps) / static_cast<double>(std::max<std::uint64_t>(1, r.steps)),

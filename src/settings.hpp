@@ -55,6 +55,9 @@ struct SolverSettings {
   // colored: fewer threads on small problems, at least this many contact rows each [1] (a
   // thread with less work would mostly wait at the barriers between colour classes).
   int rows_per_thread = 2048;
+  // colored: ω of projected over-relaxation [1], in (0, 2); 1 is plain Gauss–Seidel. The
+  // solutions are the same for every ω; docs/performance.md measures the sweeps it saves.
+  double relaxation = 1.0;
 };
 
 struct WorldSettings {

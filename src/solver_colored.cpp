@@ -83,12 +83,22 @@ bool fixed_body(const BodyMass& m) {
   return s;
 }
 
+[[gnu::always_inline]] inline TangentialSolution over_relax(const TangentialSolution& exact,
+                                                            double pt, double pr, double omega,
+                                                            double bt, double br) {
+  TangentialSolution s{std::clamp(pt + omega * (exact.t - pt), -bt, bt),
+                       std::clamp(pr + omega * (exact.r - pr), -br, br), 0};
+  s.state = static_cast<std::uint8_t>((bt > 0.0 && std::abs(s.t) >= bt ? kSliding : 0) |
+                                      (br > 0.0 && std::abs(s.r) >= br ? kRolling : 0));
+  return s;
+}
+
 // One Gauss–Seidel update: the exact local solution of contact_law.hpp, as in solver_nlgs.cpp.
 // Sums: add the terms of the stopping rule (not needed in sweeps before min_sweeps − 1).
 template <bool WriteI, bool Sums>
 [[gnu::always_inline]] inline void update_row(PackedRow& c, std::uint8_t& state_io,
                                               BodyVelocity* vel, const BodyMass* mass,
-                                              double negligible, SweepSums& sums) {
+                                              double negligible, double omega, SweepSums& sums) {
   BodyVelocity& bi = vel[c.i];
   BodyVelocity& bj = vel[c.j];
   const BodyMass& mi = mass[c.i];
@@ -117,13 +127,18 @@ template <bool WriteI, bool Sums>
   const double ur = bj.w - bi.w;
   const double free_t = ut - (c.w_tt * c.pt + c.w_tr * c.pr);
   const double free_r = ur - (c.w_tr * c.pt + c.w_rr * c.pr);
-  const double pn = std::max(pn_closed, open_bound);
+  // Projected over-relaxation (ω ≠ 1): the step towards the local solution is scaled by ω and
+  // projected back on the bounds; the fixed points, the solutions, are those of ω = 1.
+  const double pn_new = omega == 1.0 ? pn_closed : c.pn + omega * (pn_closed - c.pn);
+  const double pn = std::max(pn_new, open_bound);
   const double phat = pn + c.cohesion_impulse;
-  std::uint8_t state = pn_closed > -c.cohesion_impulse ? kClosed : kOpen;
+  std::uint8_t state = pn_new > open_bound ? kClosed : kOpen;
 
   TangentialSolution tr;
   if (phat > 0.0) {
-    tr = tangential(c, free_t, free_r, c.mu * phat, c.roll_arm * phat);
+    const double bt = c.mu * phat, br = c.roll_arm * phat;
+    tr = tangential(c, free_t, free_r, bt, br);
+    if (omega != 1.0) tr = over_relax(tr, c.pt, c.pr, omega, bt, br);
     if (state & kClosed) state = static_cast<std::uint8_t>(state | tr.state);
   }
 
@@ -160,10 +175,10 @@ template <bool WriteI, bool Sums>
 
 template <bool WriteI, bool Sums>
 SweepSums sweep_block(Scratch& s, const Block& b, BodyVelocity* vel, const BodyMass* mass,
-                      double negligible) {
+                      double negligible, double omega) {
   SweepSums sums;
   for (std::uint32_t p = b.begin; p < b.end; ++p) {
-    update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, sums);
+    update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, omega, sums);
   }
   return sums;
 }
@@ -371,13 +386,15 @@ class Sweeper {
     const Block& block = s_.blocks[b];
     BodyVelocity* vel = ctx_.velocity.data();
     const BodyMass* mass = ctx_.mass.data();
+    const double omega = ctx_.settings.relaxation;
     if (sums_) {
-      s_.partial[b] = block.write_i ? sweep_block<true, true>(s_, block, vel, mass, negligible_)
-                                    : sweep_block<false, true>(s_, block, vel, mass, negligible_);
+      s_.partial[b] = block.write_i
+                          ? sweep_block<true, true>(s_, block, vel, mass, negligible_, omega)
+                          : sweep_block<false, true>(s_, block, vel, mass, negligible_, omega);
     } else if (block.write_i) {
-      sweep_block<true, false>(s_, block, vel, mass, negligible_);
+      sweep_block<true, false>(s_, block, vel, mass, negligible_, omega);
     } else {
-      sweep_block<false, false>(s_, block, vel, mass, negligible_);
+      sweep_block<false, false>(s_, block, vel, mass, negligible_, omega);
     }
   }
 

@@ -1,9 +1,10 @@
 // The Python analysis package (analysis/compacta_analysis, docs/studies.md) is part of the
 // specification of compacta's results: its unit tests check that the fits recover known
 // exponents and crossovers from noisy synthetic data, the front-theory helpers (paper Eqs. 8,
-// 11, 13-17, 20, 24) reproduce hand values, fronts are found in synthetic profiles, and the
-// study runner skips finished runs and resumes interrupted ones (with a fake compacta). No
-// simulation is run here.
+// 11, 13-17, 20, 24) reproduce hand values, fronts are found in synthetic profiles, the
+// 45°-rotated fractal packing is a valid lattice packing, the study runner skips finished runs
+// and resumes interrupted ones, and shock and quasi-static studies recover the laws of a fake
+// compacta end to end. No simulation is run here.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -19,8 +20,9 @@ int run_python_unit_tests(const std::string& pattern) {
   const std::filesystem::path source = COMPACTA_SOURCE_DIR;
   const std::filesystem::path analysis = source / "analysis";
   const std::string command = "cd \"" + analysis.string() + "\" && PYTHONPATH=\"" +
-                              analysis.string() + "\" MPLBACKEND=Agg \"" + COMPACTA_PYTHON +
-                              "\" -m unittest discover -s tests -t tests -p '" + pattern + "' 2>&1";
+                              analysis.string() + "\" PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg \"" +
+                              COMPACTA_PYTHON + "\" -m unittest discover -s tests -t tests -p '" +
+                              pattern + "' 2>&1";
   return std::system(command.c_str());
 }
 
@@ -53,12 +55,32 @@ TEST_F(AnalysisPackage, FrontsAreFoundInSyntheticProfiles) {
   EXPECT_EQ(run_python_unit_tests("test_fronts.py"), 0);
 }
 
+TEST_F(AnalysisPackage, RotatedFractalTouchesOnlyAtFortyFiveDegrees) {
+  EXPECT_EQ(run_python_unit_tests("test_packings.py"), 0);
+}
+
 TEST_F(AnalysisPackage, RunnerSkipsFinishedAndResumesInterruptedRuns) {
   EXPECT_EQ(run_python_unit_tests("test_runs.py"), 0);
 }
 
 TEST_F(AnalysisPackage, ShockStudyRecoversTheLawOfAFakeCompacta) {
   EXPECT_EQ(run_python_unit_tests("test_pipeline.py"), 0);
+}
+
+// `compacta study NAME --out DIR ...` hands its words to the analysis package unchanged and in
+// order (an earlier command line put the name behind the flags). --analyse-only on an empty
+// folder runs nothing and writes the (empty) report; an unknown name is refused by name.
+TEST_F(AnalysisPackage, StudyCommandHandsItsArgumentsOverInOrder) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "study_command";
+  std::filesystem::remove_all(dir);
+  const std::string exe = COMPACTA_EXE;
+  const std::string ok =
+      "\"" + exe + "\" study shock --out \"" + dir.string() + "\" --analyse-only >/dev/null 2>&1";
+  EXPECT_EQ(std::system(ok.c_str()), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.md"));
+  const std::string bad = "\"" + exe + "\" study nosuch --out \"" + dir.string() +
+                          "_bad\" 2>&1 | grep -q \"invalid choice: 'nosuch'\"";
+  EXPECT_EQ(std::system(bad.c_str()), 0);
 }
 
 }  // namespace

@@ -7,11 +7,22 @@
 #   bench/results/<machine>.csv        medians and the ratios against the targets
 # then prints the ratio table.
 #
-#   scripts/bench-side-by-side.sh            the full set (about an hour on a shared 2-core VM)
-#   QUICK=1 scripts/bench-side-by-side.sh    small cases only, one repetition (a few minutes)
+#   scripts/bench-side-by-side.sh            the full set: about 20 minutes of runs on an idle
+#                                            2-core machine (31 on the loaded VM of the last
+#                                            table), plus the builds; then fills the Results
+#                                            and Targets of docs/performance.md
+#   QUICK=1 scripts/bench-side-by-side.sh    small cases only, one repetition (a few minutes);
+#                                            leaves docs/performance.md alone
+# What the full set runs, REPS = 3 times interleaved: the pile at N = 10^3 (settled window) and
+# 10^4, 4.10^4 (collapse window) in both codes, the parallel and sequential sweeps at 10^4, the
+# Siconos pile at N = 500; once: the shock compactions (SHOCK_REPS: their sweep counts are the
+# same bits every time, only the wall time varies), Box2D's settled pile at 10^4 and the 10^6
+# pile.
 #
 # Environment:
 #   REPS=3            repetitions of every case (medians are reported)
+#   SHOCK_REPS=1      repetitions of the shock compactions (at most REPS)
+#   DOC=1             fill docs/performance.md from this run (default: 1 unless QUICK=1)
 #   MACHINE=name      results file name (default: the host name)
 #   PEERS=dir         the peers' folder (default: ../shared/peers next to the repository)
 #   INSTALL_PEERS=1   apt-get install the peers' Debian packages when missing (as root):
@@ -29,6 +40,8 @@ MACHINE=${MACHINE:-$(hostname -s)}
 PEERS=${PEERS:-$root/../shared/peers}
 BOX2D=${BOX2D:-1}; SICONOS=${SICONOS:-1}; LAMMPS=${LAMMPS:-1}; SHOCK=${SHOCK:-1}; BIG=${BIG:-$([ "$QUICK" = 1 ] && echo 0 || echo 1)}
 THREADS=${THREADS:-2}
+SHOCK_REPS=${SHOCK_REPS:-1}
+DOC=${DOC:-$([ "$QUICK" = 1 ] && echo 0 || echo 1)}
 build=${BUILD:-$root/build/bench}
 work="$(mktemp -d /tmp/compacta-side-by-side.XXXXXX)"
 results="$root/bench/results"
@@ -168,7 +181,7 @@ for rep in $(seq 1 "$REPS"); do
   record pile_collapse_10000_threads compacta "$rep" "$l"
   l=$(timed "$pile" --count 10000 --steps 60 --timed 30 --method gauss_seidel)
   record pile_collapse_10000_sequential compacta "$rep" "$l"
-  if [ "$QUICK" != 1 ] && [ "$BOX2D" = 1 ]; then
+  if [ "$QUICK" != 1 ] && [ "$BOX2D" = 1 ] && [ "$rep" = 1 ]; then
     log "repetition $rep: Box2D pile N = 10000 (settled window, Box2D only)"
     box2d_pile pile_settled_10000 "$rep" 10000 1500 500
   fi
@@ -177,7 +190,7 @@ for rep in $(seq 1 "$REPS"); do
     siconos_pile pile_siconos_500 "$rep" 500 600 200
     compacta_pile pile_siconos_500 "$rep" 500 600 200 --method colored
   fi
-  for s in $([ "$SHOCK" = 1 ] && echo 1 10); do
+  for s in $([ "$SHOCK" = 1 ] && [ "$rep" -le "$SHOCK_REPS" ] && echo 1 10); do
     log "repetition $rep: shock compaction sigma~ = $s"
     [ "$LAMMPS" = 1 ] && lammps_shock "shock_$s" "$rep" "$s"
     compacta_shock "shock_$s" "$rep" "$s"
@@ -190,5 +203,6 @@ if [ "$BIG" = 1 ]; then
 fi
 
 log "summary"
-/usr/bin/python3 "$root/bench/summarise.py" "$runs" "$results/$MACHINE.csv"
+doc=(); [ "$DOC" = 1 ] && doc=(--doc "$root/docs/performance.md")
+/usr/bin/python3 "$root/bench/summarise.py" "$runs" "$results/$MACHINE.csv" "${doc[@]}"
 log "raw runs: $runs; table: $results/$MACHINE.csv; peers' logs in $work"

@@ -73,18 +73,19 @@ struct BodyPose {
   double angle = 0.0;
 };
 
-// Cold bookkeeping: what the sweep never reads.
+// Cold bookkeeping: what the sweep never reads (104 bytes, the small fields together).
 struct BodyInfo {
   BodyKind kind = BodyKind::disk;
+  bool feels_gravity = true;
+  PistonDrive drive = PistonDrive::force;
   double mass = 0.0;     // [mass]; 0 for walls
   double inertia = 0.0;  // [mass·length²]; 0 for walls
   Vec2 normal{};         // walls and piston: unit normal into the domain
   Material material{};   // walls and piston: wall–particle law
   Vec2 force{};          // constant external force besides gravity [force]
   double torque = 0.0;   // constant external torque [force·length]
-  bool feels_gravity = true;
-  PistonDrive drive = PistonDrive::force;
 };
+static_assert(sizeof(BodyInfo) == 104);
 
 struct Bodies {
   std::vector<BodyVelocity> velocity;

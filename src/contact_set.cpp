@@ -1,6 +1,8 @@
 #include "contact_set.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace compacta {
 
@@ -18,7 +20,8 @@ bool cohesive(const Material& m) {
 }
 
 // Frame, gap and Delassus block of a candidate pair at the start of the step (PHYSICS.md §3).
-void build_row(const CandidatePair& c, const Bodies& bodies, ContactRow& row, ContactInfo& info) {
+void build_row(const CandidatePair& c, const Bodies& bodies, double period_x, ContactRow& row,
+               ContactInfo& info) {
   const std::uint32_t i = c.i;
   const std::uint32_t j = c.j;
   const BodyMass& mi = bodies.mass[i];
@@ -27,7 +30,7 @@ void build_row(const CandidatePair& c, const Bodies& bodies, ContactRow& row, Co
   row.j = j;
   if (bodies.is_disk(i)) {
     Vec2 d = bodies.pose[j].x - bodies.pose[i].x;
-    d.x += c.shift_x;
+    d.x += c.image * period_x;
     const double dist = length(d);
     row.n = d * (1.0 / dist);
     info.gap = dist - mi.radius - mj.radius;
@@ -38,7 +41,6 @@ void build_row(const CandidatePair& c, const Bodies& bodies, ContactRow& row, Co
     row.ri = 0.0;
   }
   row.rj = mj.radius;
-  info.shift_x = c.shift_x;
   const Vec2 n = row.n;
   const Vec2 t = perp(n);
   row.w_nn = dot(n, hadamard(mi.inv_mass, n)) + dot(n, hadamard(mj.inv_mass, n));
@@ -54,31 +56,67 @@ double rolling_radius(const ContactRow& row) {
   return row.ri > 0.0 ? 2.0 * row.ri * row.rj / (row.ri + row.rj) : row.rj;
 }
 
+// The law's part of a row, once its neck is known.
+void finish_row(const Material& m, bool neck, double dt, ContactRow& row, ContactInfo& info) {
+  info.neck = neck;
+  row.un_target = -info.gap / dt;
+  row.cohesion_impulse = neck ? m.cohesion_force * dt : 0.0;
+  row.mu = m.friction;
+  row.roll_arm = m.rolling_friction * rolling_radius(row);
+}
+
+bool before(std::uint32_t ai, std::uint32_t aj, std::uint32_t bi, std::uint32_t bj) {
+  return ai != bi ? ai < bi : aj < bj;
+}
+
 }  // namespace
 
 NeckEvents ContactSet::update(std::span<const CandidatePair> candidates, const Bodies& bodies,
                               const WorldSettings& settings) {
-  old_rows_.swap(rows_);
-  old_info_.swap(info_);
+  // In place, without a second copy of the rows. Both lists are sorted by (i, j).
+  // Pass 1, front to back: keep only the old rows whose pair is still a candidate (the write
+  // index never passes the read index); a dropped pair's neck breaks.
+  NeckEvents events;
+  std::size_t kept = 0;
+  {
+    std::size_t k = 0;
+    for (std::size_t o = 0; o < rows_.size(); ++o) {
+      const ContactRow& r = rows_[o];
+      while (k < candidates.size() && before(candidates[k].i, candidates[k].j, r.i, r.j)) ++k;
+      if (k < candidates.size() && candidates[k].i == r.i && candidates[k].j == r.j) {
+        if (kept != o) {
+          rows_[kept] = rows_[o];
+          info_[kept] = info_[o];
+        }
+        ++kept;
+      } else if (info_[o].neck) {
+        ++events.broken;
+      }
+    }
+  }
+  // Pass 2, back to front: every kept row is a candidate, so the slot written (k) is never
+  // before the kept row still to be read (o − 1 ≤ k).
   rows_.resize(candidates.size());
   info_.resize(candidates.size());
   const double dt = settings.time_step;
-  NeckEvents events;
-  std::size_t o = 0;
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
+  const double period_x = settings.periodic_x ? settings.period_x : 0.0;
+  std::size_t o = kept;
+  for (std::size_t k = candidates.size(); k-- > 0;) {
     const CandidatePair& c = candidates[k];
-    ContactRow& row = rows_[k];
-    ContactInfo& info = info_[k];
-    row = ContactRow{};
-    info = ContactInfo{};
-    // Both lists are sorted by (i, j): advance through the old one, dropping pairs that left.
-    while (o < old_rows_.size() &&
-           (old_rows_[o].i < c.i || (old_rows_[o].i == c.i && old_rows_[o].j < c.j))) {
-      if (old_info_[o].neck) ++events.broken;
-      ++o;
+    const bool persists = o > 0 && rows_[o - 1].i == c.i && rows_[o - 1].j == c.j;
+    ContactRow row{};
+    ContactInfo info{};
+    bool old_neck = false;
+    if (persists) {
+      --o;
+      const ContactRow& old = rows_[o];
+      row.state = old.state;
+      row.pn = old.pn;
+      row.pt = old.pt;
+      row.pr = old.pr;
+      old_neck = info_[o].neck;
     }
-    const bool persists = o < old_rows_.size() && old_rows_[o].i == c.i && old_rows_[o].j == c.j;
-    build_row(c, bodies, row, info);
+    build_row(c, bodies, period_x, row, info);
     const Material& m = pair_material(bodies, c.i, c.j, settings);
     const bool in_range = info.gap < m.cohesion_range;
     bool neck = false;
@@ -86,41 +124,168 @@ NeckEvents ContactSet::update(std::span<const CandidatePair> candidates, const B
       if (settings.neck_formation == NeckFormation::within_range) {
         neck = in_range;
       } else {
-        neck = persists && old_info_[o].neck && in_range;
+        neck = persists && old_neck && in_range;
       }
     }
-    if (persists) {
-      const ContactInfo& old = old_info_[o];
-      if (old.neck && !neck) ++events.broken;
-      if (!old.neck && neck) ++events.formed;
-      row.state = old_rows_[o].state;
-      info.force_n = old.force_n;
-      info.force_t = old.force_t;
-      info.torque_r = old.torque_r;
-      ++o;
-    } else if (neck) {
-      ++events.formed;
-    }
-    info.neck = neck;
-    row.un_target = -info.gap / dt;
-    row.cohesion_impulse = neck ? m.cohesion_force * dt : 0.0;
-    row.mu = m.friction;
-    row.roll_arm = m.rolling_friction * rolling_radius(row);
-  }
-  for (; o < old_rows_.size(); ++o) {
-    if (old_info_[o].neck) ++events.broken;
+    if (old_neck && !neck) ++events.broken;
+    if (!old_neck && neck) ++events.formed;
+    finish_row(m, neck, dt, row, info);
+    rows_[k] = row;
+    info_[k] = info;
   }
   return events;
 }
 
-void ContactSet::warm_start(Bodies& bodies, double dt, bool enabled) {
-  if (!enabled) return;
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    ContactRow& c = rows_[k];
-    const ContactInfo& info = info_[k];
-    c.pn = info.force_n * dt;
-    c.pt = info.force_t * dt;
-    c.pr = info.torque_r * dt;
+void ContactSet::insert(std::span<const CandidatePair> added, const Bodies& bodies,
+                        const WorldSettings& settings) {
+  if (added.empty()) return;
+  const double dt = settings.time_step;
+  const double period_x = settings.periodic_x ? settings.period_x : 0.0;
+  // Merge from the back, in place.
+  std::size_t old = rows_.size();
+  std::size_t a = added.size();
+  rows_.resize(old + a);
+  info_.resize(old + a);
+  for (std::size_t k = old + a; k-- > 0;) {
+    const bool take_added = a > 0 && (old == 0 || before(rows_[old - 1].i, rows_[old - 1].j,
+                                                         added[a - 1].i, added[a - 1].j));
+    if (!take_added) {
+      --old;
+      if (k != old) {
+        rows_[k] = rows_[old];
+        info_[k] = info_[old];
+      }
+      continue;
+    }
+    --a;
+    const CandidatePair& c = added[a];
+    ContactRow& row = rows_[k];
+    ContactInfo& info = info_[k];
+    row = ContactRow{};
+    info = ContactInfo{};
+    build_row(c, bodies, period_x, row, info);
+    finish_row(pair_material(bodies, c.i, c.j, settings), false, dt, row, info);
+  }
+}
+
+void ContactSet::gather_near(std::span<const CandidatePair> pairs, const Bodies& bodies,
+                             NearRows& near) const {
+  near.ring.assign(bodies.size(), 0);
+  for (const auto& c : pairs) near.ring[c.i] = near.ring[c.j] = 1;
+  const auto passes_on = [&bodies](std::uint32_t b) {
+    const BodyMass& m = bodies.mass[b];
+    return m.inv_mass.x != 0.0 || m.inv_mass.y != 0.0 || m.inv_inertia != 0.0;
+  };
+  for (std::uint8_t ring = 1; ring <= 2; ++ring) {
+    const auto next = static_cast<std::uint8_t>(ring + 1);
+    for (const auto& r : rows_) {
+      if (near.ring[r.i] == ring && passes_on(r.i) && near.ring[r.j] == 0) near.ring[r.j] = next;
+      if (near.ring[r.j] == ring && passes_on(r.j) && near.ring[r.i] == 0) near.ring[r.i] = next;
+    }
+  }
+  near.index.clear();
+  near.rows.clear();
+  for (std::uint32_t k = 0; k < rows_.size(); ++k) {
+    const std::uint8_t a = near.ring[rows_[k].i], b = near.ring[rows_[k].j];
+    if ((a != 0 && a <= 2) || (b != 0 && b <= 2)) {
+      near.index.push_back(k);
+      near.rows.push_back(rows_[k]);
+    }
+  }
+}
+
+void ContactSet::scatter_near(const NearRows& near) {
+  for (std::size_t q = 0; q < near.index.size(); ++q) rows_[near.index[q]] = near.rows[q];
+}
+
+void ContactSet::find_closing_pairs(const NeighbourSearch& search, const Bodies& bodies,
+                                    std::span<const Vec2> free_velocity,
+                                    std::span<const double> extension,
+                                    const WorldSettings& settings,
+                                    std::vector<CandidatePair>& out) const {
+  out.clear();
+  const double dt = settings.time_step;
+  const double period_x = settings.periodic_x ? settings.period_x : 0.0;
+  // Bodies whose velocity changed by more than the alert allowed for, and the fastest speed.
+  double v_max = 0.0;
+  bool any = false;
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    const Vec2 v = bodies.velocity[b].v;
+    v_max = std::max(v_max, length(v));
+    any = any || dt * length(v - free_velocity[b]) > extension[b];
+  }
+  if (!any) return;
+  std::vector<std::uint32_t> walls;
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    if (!bodies.is_disk(b)) walls.push_back(b);
+  }
+  double r_max = 0.0;
+  for (const auto d : bodies.disks) r_max = std::max(r_max, bodies.mass[d].radius);
+  const auto has_row = [&](std::uint32_t i, std::uint32_t j) {
+    const auto it =
+        std::lower_bound(rows_.begin(), rows_.end(), std::pair{i, j},
+                         [](const ContactRow& r, std::pair<std::uint32_t, std::uint32_t> p) {
+                           return before(r.i, r.j, p.first, p.second);
+                         });
+    return it != rows_.end() && it->i == i && it->j == j;
+  };
+  // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0.
+  const auto closes = [&](double gap, double un) {
+    return gap + 2.0 * dt * std::min(0.0, un) < 0.0;
+  };
+  const auto test_disks = [&](std::uint32_t i, std::uint32_t j) {
+    if (has_row(i, j)) return;
+    Vec2 d = bodies.pose[j].x - bodies.pose[i].x;
+    std::int32_t image = 0;
+    if (settings.periodic_x) {
+      const double shift = -period_x * std::round(d.x / period_x);
+      image = shift == 0.0 ? 0 : (shift > 0.0 ? 1 : -1);
+      d.x += image * period_x;
+    }
+    const double dist = length(d);
+    if (!(dist > 0.0)) return;
+    const Vec2 n = d * (1.0 / dist);
+    const double gap = dist - bodies.mass[i].radius - bodies.mass[j].radius;
+    const double un = dot(bodies.velocity[j].v - bodies.velocity[i].v, n);
+    if (closes(gap, un)) out.push_back({i, j, image});
+  };
+  const auto test_wall = [&](std::uint32_t w, std::uint32_t d) {
+    if (has_row(w, d)) return;
+    const Vec2 n = bodies.info[w].normal;
+    const double gap = dot(bodies.pose[d].x - bodies.pose[w].x, n) - bodies.mass[d].radius;
+    const double un = dot(bodies.velocity[d].v - bodies.velocity[w].v, n);
+    if (closes(gap, un)) out.push_back({w, d, 0});
+  };
+  for (std::uint32_t a = 0; a < bodies.size(); ++a) {
+    const Vec2 va = bodies.velocity[a].v;
+    if (!(dt * length(va - free_velocity[a]) > extension[a])) continue;
+    if (!bodies.is_disk(a)) {
+      for (const auto d : bodies.disks) test_wall(a, d);
+      continue;
+    }
+    // A pair closes only if its gap is below Δt |v_b − v_a| ≤ Δt (|v_a| + v_max).
+    const double radius = bodies.mass[a].radius + r_max + 2.0 * dt * (length(va) + v_max);
+    search.for_each_near(bodies.pose[a].x, radius, [&](std::uint32_t b) {
+      if (b != a) test_disks(std::min(a, b), std::max(a, b));
+    });
+    for (const auto w : walls) test_wall(w, a);
+  }
+  std::sort(out.begin(), out.end(), [](const CandidatePair& x, const CandidatePair& y) {
+    return before(x.i, x.j, y.i, y.j);
+  });
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](const CandidatePair& x, const CandidatePair& y) {
+                          return x.i == y.i && x.j == y.j;
+                        }),
+            out.end());
+}
+
+void ContactSet::warm_start(Bodies& bodies, double /*dt*/, bool enabled) {
+  if (!enabled) {
+    for (ContactRow& c : rows_) c.pn = c.pt = c.pr = 0.0;
+    return;
+  }
+  for (const ContactRow& c : rows_) {
     const Vec2 p = c.pn * c.n + c.pt * perp(c.n);
     const BodyMass& mi = bodies.mass[c.i];
     const BodyMass& mj = bodies.mass[c.j];
@@ -133,13 +298,7 @@ void ContactSet::warm_start(Bodies& bodies, double dt, bool enabled) {
   }
 }
 
-void ContactSet::store_forces(double dt) {
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    info_[k].force_n = rows_[k].pn / dt;
-    info_[k].force_t = rows_[k].pt / dt;
-    info_[k].torque_r = rows_[k].pr / dt;
-  }
-}
+void ContactSet::store_forces(double /*dt*/) {}
 
 std::uint64_t ContactSet::form_necks_on_contact(const Bodies& bodies,
                                                 const WorldSettings& settings) {

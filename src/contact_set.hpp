@@ -31,14 +31,18 @@ struct ContactRow {
   std::uint8_t state = kOpen;
 };
 
-// Cold per-contact bookkeeping, parallel to the rows.
+// Cold per-contact bookkeeping, parallel to the rows (16 bytes). The forces of the last solved
+// step are the row's impulses divided by Δt (R_n = P_n/Δt, R_t, T_r likewise).
 struct ContactInfo {
-  double gap = 0.0;      // h at the start of the step [length]
-  double shift_x = 0.0;  // periodic image offset of body j
-  // Forces of the last solved step on body j: normal (compressive > 0), tangential (along t),
-  // rolling torque [force, force, force·length]. Warm start reads them.
-  double force_n = 0.0, force_t = 0.0, torque_r = 0.0;
+  double gap = 0.0;   // h at the start of the step [length]
   bool neck = false;  // a cohesive neck joins the pair
+};
+
+// The rows within two rows of some pairs (ContactSet::gather_near), gathered for a solve.
+struct NearRows {
+  std::vector<std::uint8_t> ring;    // per body: 1 a body of the pairs, 2 and 3 the next rings
+  std::vector<std::uint32_t> index;  // of each gathered row in ContactSet::rows()
+  std::vector<ContactRow> rows;      // the gathered rows: the problem to solve
 };
 
 struct NeckEvents {
@@ -49,15 +53,18 @@ struct NeckEvents {
 class ContactSet {
  public:
   // Rebuilds the rows from this step's candidates. Pairs that persist keep impulses, state and
-  // neck; a neck breaks once the gap reaches d_c (or the pair leaves the candidate list).
+  // neck; a neck breaks once the gap reaches d_c (or the pair leaves the candidate list). New
+  // pairs start with zero impulses.
   NeckEvents update(std::span<const CandidatePair> candidates, const Bodies& bodies,
                     const WorldSettings& settings);
 
-  // Sets the impulses of persisting pairs to their last forces times Δt and applies them to the
-  // bodies (warm start, §5); without warm start every impulse starts at zero.
+  // Applies the impulses of persisting pairs, those of their last step, to the bodies (warm
+  // start, §5); without warm start every impulse is set to zero. (The time step is fixed, so the
+  // last impulses are the last forces times Δt.)
   void warm_start(Bodies& bodies, double dt, bool enabled);
 
-  // Keeps the solved impulses as forces, for output and the next warm start.
+  // The solved impulses stay in the rows for output (forces = impulses/Δt) and the next warm
+  // start: nothing to do (kept as the stage 7 of the step that the benchmarks time).
   void store_forces(double dt);
 
   // After the solve: a pair held closed under compression (R̂_n > 0) forms a neck where its
@@ -67,6 +74,27 @@ class ContactSet {
   // Gives a neck to every pair with gap below max_gap whose material is cohesive.
   std::uint64_t form_necks_within(double max_gap, const Bodies& bodies,
                                   const WorldSettings& settings);
+
+  // Stage 5b (PHYSICS.md §2, M3): after a solve, the pairs without a row that the solved
+  // velocities close, h + Δt u_n' < 0 (or would close at twice their approach speed), sorted by
+  // (i, j). Only bodies whose velocity changed during the step by more than extension[b]/Δt
+  // (velocity − free_velocity) can close a pair that the per-pair alert left out; the pairs of
+  // those bodies are tested exactly. `search` must hold the grid of this step's find().
+  void find_closing_pairs(const NeighbourSearch& search, const Bodies& bodies,
+                          std::span<const Vec2> free_velocity, std::span<const double> extension,
+                          const WorldSettings& settings, std::vector<CandidatePair>& out) const;
+
+  // Adds rows for pairs without one (sorted by (i, j)), open with zero impulses, keeping every
+  // other row as it is (its impulses included): the solve can resume from there. The added pairs
+  // are outside the cohesion range (their gap exceeds the alert distance ≥ 2 d_c): no neck.
+  void insert(std::span<const CandidatePair> added, const Bodies& bodies,
+              const WorldSettings& settings);
+
+  // Gathers into near.rows every row that touches a body of the pairs or a body one row away
+  // from them (bodies of infinite mass pass nothing on); scatter_near writes them back.
+  void gather_near(std::span<const CandidatePair> pairs, const Bodies& bodies,
+                   NearRows& near) const;
+  void scatter_near(const NearRows& near);
 
   std::span<ContactRow> rows() { return rows_; }
   std::span<const ContactRow> rows() const { return rows_; }
@@ -79,8 +107,6 @@ class ContactSet {
  private:
   std::vector<ContactRow> rows_;
   std::vector<ContactInfo> info_;
-  std::vector<ContactRow> old_rows_;
-  std::vector<ContactInfo> old_info_;
 };
 
 // The contact law of the pair (i, j): the particles' material, or the wall's.

@@ -33,6 +33,21 @@ void integrate_positions(Bodies& bodies, const WorldSettings& settings) {
   }
 }
 
+void alert_extensions(const Bodies& bodies, const WorldSettings& settings, double floor,
+                      std::vector<Vec2>& free_velocity, std::vector<double>& extension) {
+  const double dt = settings.time_step;
+  free_velocity.resize(bodies.size());
+  extension.resize(bodies.size());
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    const BodyInfo& info = bodies.info[b];
+    Vec2 force = info.force;
+    if (info.feels_gravity) force += info.mass * settings.gravity;
+    free_velocity[b] = bodies.velocity[b].v;
+    const double kick = length(dt * hadamard(bodies.mass[b].inv_mass, force));
+    extension[b] = std::max({floor, 2.0 * dt * kick, dt * length(bodies.velocity[b].v)});
+  }
+}
+
 double max_speed(const Bodies& bodies) {
   double s = 0.0;
   for (std::uint32_t b = 0; b < bodies.size(); ++b) {

@@ -39,7 +39,7 @@ enum class SweepOrder : std::uint8_t {
 // Which solver runs stage 5 of the step (docs/performance.md compares them on the same scenes).
 enum class SolverMethod : std::uint8_t {
   gauss_seidel,  // solver_nlgs.cpp: sequential, visits the contacts in a seeded permutation
-  colored,       // solver_colored.cpp: graph-coloured Gauss–Seidel, parallel over `threads`
+  colored,       // solver_colored.cpp: Gauss–Seidel in strips, parallel over `threads`
 };
 
 struct SolverSettings {
@@ -50,10 +50,14 @@ struct SolverSettings {
   SweepOrder order = SweepOrder::random_each_sweep;
   std::uint64_t seed = 1;  // seed of the sweep permutations
   SolverMethod method = SolverMethod::gauss_seidel;
-  // colored: OpenMP threads of the sweep [1]; the results are the same bits for every count.
+  // colored: threads of the sweep [1] (solver_team.hpp); the results are the same bits for
+  // every count.
   int threads = 1;
+  // colored: each strip of the parallel sweep holds at least this many rows [1]
+  // (docs/performance.md, "The parallel sweep"); changes the visiting order, not the solution.
+  int strip_rows = 384;
   // colored: fewer threads on small problems, at least this many contact rows each [1] (a
-  // thread with less work would mostly wait at the barriers between colour classes).
+  // thread with less work would mostly wait at the barriers between the phases).
   int rows_per_thread = 2048;
   // colored: ω of projected over-relaxation [1], in (0, 2); 1 is plain Gauss–Seidel. The
   // solutions are the same for every ω; docs/performance.md measures the sweeps it saves.

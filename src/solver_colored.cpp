@@ -1,7 +1,6 @@
 #include "solver_colored.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -15,12 +14,13 @@ namespace compacta {
 
 namespace {
 
-// A body with more contacts than this gets its contacts done in one extra, sequential class.
+// A body with more contacts than this (a force-driven piston) gets its contacts done in one
+// extra, sequential phase.
 constexpr std::uint32_t kHubDegree = 16;
-// Colour classes are bits of a 64-bit mask; a contact that finds none free joins that class too.
-constexpr std::uint32_t kMaxColours = 64;
-// Rows per block: the unit of work of a thread and of the fixed-order sums.
-constexpr std::uint32_t kBlockRows = 256;
+// At most this many strips (SolverSettings::strip_rows sets their least size): more only cost
+// bookkeeping.
+constexpr std::uint32_t kMaxStrips = 4096;
+constexpr std::uint32_t kNoLevel = std::numeric_limits<std::uint32_t>::max();
 
 // Hot row of the sweep, packed from ContactRow once per step with the divisions done (128 bytes,
 // two cache lines). The radii are read from BodyMass (0 for walls, as in ContactRow).
@@ -48,22 +48,38 @@ struct Block {
   bool write_i = true;  // false: body i has infinite mass and is never written
 };
 
+// A strip: a run of BFS levels of the contact graph and the rows keyed to them, done by one
+// thread in order. Its blocks are [first_block, end_block).
+struct Strip {
+  std::uint32_t first_block = 0, end_block = 0;
+  std::uint32_t rows = 0;
+};
+
+// The phases of a sweep: the even strips, the odd strips, the hub rows (one strip).
+constexpr int kPhases = 3;
+
 // Scratch kept from step to step by the thread that steps the World (no allocation in steady
 // state). It is rebuilt from the rows on every call: no result depends on what it held before.
 struct Scratch {
   std::vector<PackedRow> packed;
   std::vector<std::uint8_t> state;
-  std::vector<std::uint32_t> source;  // index in ctx.rows of each packed row
-  std::vector<std::uint32_t> degree;  // per body
-  std::vector<std::uint64_t> used;    // per body: colours taken by its contacts
-  std::vector<std::uint8_t> key;      // per row: 2 colour + (body i fixed), or the hub class
-  std::vector<std::uint32_t> key_start;
+  std::vector<std::uint32_t> source;          // index in ctx.rows of each packed row
+  std::vector<std::uint32_t> degree;          // per body
+  std::vector<std::uint32_t> adj_start, adj;  // per body: its neighbours in the strip graph
+  std::vector<std::uint32_t> level;           // per body: BFS level, kNoLevel outside the graph
+  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t> key;        // per row: its level, then 2 × strip rank + (i fixed)
+  std::vector<std::uint32_t> key_start;  // counting sort
+  std::vector<std::uint32_t> strip_of_level;
   std::vector<Block> blocks;
-  std::vector<std::uint32_t> group_first_block;  // per class, plus one past the end
-  std::vector<std::uint32_t> group_order;
+  std::vector<Strip> strips;  // in layout order: even, odd, then the hub
+  std::uint32_t phase_first_strip[kPhases + 1] = {};
+  std::uint32_t phase_order[kPhases] = {0, 1, 2};
+  bool backward = false;             // this sweep visits each strip's rows in reverse
   std::vector<SweepSums> partial;    // per block
-  std::vector<std::uint64_t> pairs;  // (i, j) of each row, to reuse the classes
+  std::vector<std::uint64_t> pairs;  // (i, j) of each row, to reuse the strips
   std::vector<std::uint8_t> fixed;   // per body: infinite mass (never moved by a contact)
+  int strip_rows = 0;                // SolverSettings::strip_rows of the strips
   ThreadTeam team;
 };
 
@@ -174,11 +190,17 @@ template <bool WriteI, bool Sums>
 }
 
 template <bool WriteI, bool Sums>
-SweepSums sweep_block(Scratch& s, const Block& b, BodyVelocity* vel, const BodyMass* mass,
-                      double negligible, double omega) {
+SweepSums sweep_block(Scratch& s, const Block& b, bool backward, BodyVelocity* vel,
+                      const BodyMass* mass, double negligible, double omega) {
   SweepSums sums;
-  for (std::uint32_t p = b.begin; p < b.end; ++p) {
-    update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, omega, sums);
+  if (backward) {
+    for (std::uint32_t p = b.end; p-- > b.begin;) {
+      update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, omega, sums);
+    }
+  } else {
+    for (std::uint32_t p = b.begin; p < b.end; ++p) {
+      update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, omega, sums);
+    }
   }
   return sums;
 }
@@ -199,11 +221,13 @@ double roundoff_sum(const Scratch& s, const BodyVelocity* vel, const BodyMass* m
   return sum;
 }
 
-// Whether the classes of the last call still hold: the same pairs, in the same order, on
-// bodies of unchanged mobility. The colouring is a function of these alone.
+// Whether the strips of the last call still hold: the same pairs, in the same order, on
+// bodies of unchanged mobility. The strips are a function of these alone.
 bool same_graph(const SolverContext& ctx, Scratch& s) {
   const auto nb = ctx.velocity.size();
-  bool same = s.pairs.size() == ctx.rows.size() && s.fixed.size() == nb;
+  bool same = s.pairs.size() == ctx.rows.size() && s.fixed.size() == nb &&
+              s.strip_rows == ctx.settings.strip_rows;
+  s.strip_rows = ctx.settings.strip_rows;
   s.fixed.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) {
     const std::uint8_t f = fixed_body(ctx.mass[b]) ? 1 : 0;
@@ -219,9 +243,16 @@ bool same_graph(const SolverContext& ctx, Scratch& s) {
   return same;
 }
 
-// Colour classes, layout and blocks of this step's rows: greedy colouring in list order, the
-// smallest colour that neither movable body of the row has taken yet.
-void build_classes(const SolverContext& ctx, Scratch& s) {
+// Strips of this step's rows (docs/performance.md, "The parallel sweep"). The graph: the bodies
+// that a row moves, except hubs, joined by the rows between two of them. Breadth-first levels
+// of it (from the lowest unvisited body, component after component) have the property that a
+// row joins bodies of the same or of consecutive levels. Runs of consecutive levels form the
+// strips, each with at least kStripRows rows; a row belongs to the strip of its lower level.
+// Then the rows of strip s move only bodies of strip s and of the first level of strip s + 1,
+// so the even strips share no movable body with each other, nor do the odd ones: a sweep is
+// two phases of independent strips and a phase of hub rows. Nothing here depends on the
+// number of threads.
+void build_strips(const SolverContext& ctx, Scratch& s) {
   const auto m = static_cast<std::uint32_t>(ctx.rows.size());
   const auto nb = static_cast<std::uint32_t>(ctx.velocity.size());
   s.degree.assign(nb, 0);
@@ -229,67 +260,120 @@ void build_classes(const SolverContext& ctx, Scratch& s) {
     ++s.degree[r.i];
     ++s.degree[r.j];
   }
-  s.used.assign(nb, 0);
+  const auto hub_row = [&](const ContactRow& r) {
+    return s.degree[r.j] > kHubDegree || s.fixed[r.j] != 0 ||
+           (s.fixed[r.i] == 0 && s.degree[r.i] > kHubDegree);
+  };
+  // Adjacency (CSR) of the rows between two movable bodies, hub rows left out.
+  s.adj_start.assign(nb + 1, 0);
+  for (const ContactRow& r : ctx.rows) {
+    if (hub_row(r) || s.fixed[r.i] != 0) continue;
+    ++s.adj_start[r.i + 1];
+    ++s.adj_start[r.j + 1];
+  }
+  for (std::uint32_t b = 0; b < nb; ++b) s.adj_start[b + 1] += s.adj_start[b];
+  s.adj.resize(s.adj_start[nb]);
+  {
+    std::vector<std::uint32_t>& fill = s.queue;  // reused before the BFS
+    fill.assign(s.adj_start.begin(), s.adj_start.end() - 1);
+    for (const ContactRow& r : ctx.rows) {
+      if (hub_row(r) || s.fixed[r.i] != 0) continue;
+      s.adj[fill[r.i]++] = r.j;
+      s.adj[fill[r.j]++] = r.i;
+    }
+  }
+  // Breadth-first levels, component after component in body order.
+  s.level.assign(nb, kNoLevel);
+  s.queue.resize(nb);
+  std::uint32_t levels = 0;
+  for (std::uint32_t root = 0; root < nb; ++root) {
+    if (s.level[root] != kNoLevel || s.fixed[root] != 0 || s.degree[root] == 0) continue;
+    std::uint32_t head = 0, tail = 0;
+    s.queue[tail++] = root;
+    s.level[root] = levels;
+    while (head < tail) {
+      const std::uint32_t b = s.queue[head++];
+      for (std::uint32_t e = s.adj_start[b]; e < s.adj_start[b + 1]; ++e) {
+        const std::uint32_t o = s.adj[e];
+        if (s.level[o] != kNoLevel) continue;
+        s.level[o] = s.level[b] + 1;
+        s.queue[tail++] = o;
+      }
+    }
+    levels = s.level[s.queue[tail - 1]] + 1;
+  }
+  // Rows per level, and the strips: runs of levels with at least `target` rows each.
   s.key.resize(m);
-  constexpr std::uint8_t kHubKey = 2 * kMaxColours;
+  s.key_start.assign(levels + 1, 0);
+  std::uint32_t graph_rows = 0;
   for (std::uint32_t k = 0; k < m; ++k) {
     const ContactRow& r = ctx.rows[k];
-    const bool fixed_i = s.fixed[r.i] != 0;
-    const bool hub =
-        s.degree[r.j] > kHubDegree || s.fixed[r.j] != 0 || (!fixed_i && s.degree[r.i] > kHubDegree);
-    const std::uint64_t taken = (fixed_i ? 0 : s.used[r.i]) | s.used[r.j];
-    const auto colour = static_cast<std::uint32_t>(std::countr_zero(~taken));
-    if (hub || colour >= kMaxColours) {
-      s.key[k] = kHubKey;
+    if (hub_row(r)) {
+      s.key[k] = kNoLevel;
       continue;
     }
-    const std::uint64_t bit = std::uint64_t{1} << colour;
-    if (!fixed_i) s.used[r.i] |= bit;
-    s.used[r.j] |= bit;
-    s.key[k] = static_cast<std::uint8_t>(2 * colour + (fixed_i ? 1 : 0));
+    const std::uint32_t l = s.fixed[r.i] != 0 ? s.level[r.j] : std::min(s.level[r.i], s.level[r.j]);
+    s.key[k] = l;
+    ++s.key_start[l];
+    ++graph_rows;
   }
-  // Counting sort by key, stable in list order: within a class the rows stay sorted by body,
-  // which keeps the body reads close in memory; rows on a fixed body i come last in their class.
-  s.key_start.assign(kHubKey + 2, 0);
+  const auto least = static_cast<std::uint32_t>(std::max(1, ctx.settings.strip_rows));
+  const std::uint32_t target = std::max(least, (graph_rows + kMaxStrips - 1) / kMaxStrips);
+  s.strip_of_level.resize(levels);
+  std::uint32_t strips = 0, in_strip = 0;
+  for (std::uint32_t l = 0; l < levels; ++l) {
+    s.strip_of_level[l] = strips;
+    in_strip += s.key_start[l];
+    if (in_strip >= target && l + 1 < levels) {
+      ++strips;
+      in_strip = 0;
+    }
+  }
+  if (levels > 0) ++strips;
+  // Layout: the even strips, then the odd ones, then the hub rows; in a strip the rows that
+  // move both bodies, then those on a fixed body i; each in list order (sorted by body).
+  const std::uint32_t even = (strips + 1) / 2;
+  const auto rank = [&](std::uint32_t strip) {
+    return strip % 2 == 0 ? strip / 2 : even + strip / 2;
+  };
+  const std::uint32_t hub_key = 2 * strips;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const ContactRow& r = ctx.rows[k];
+    s.key[k] = s.key[k] == kNoLevel
+                   ? hub_key
+                   : 2 * rank(s.strip_of_level[s.key[k]]) + (s.fixed[r.i] != 0 ? 1u : 0u);
+  }
+  s.key_start.assign(hub_key + 2, 0);
   for (std::uint32_t k = 0; k < m; ++k) ++s.key_start[s.key[k] + 1u];
   for (std::uint32_t k = 0; k + 1 < s.key_start.size(); ++k) s.key_start[k + 1] += s.key_start[k];
   s.source.resize(m);
   {
-    std::vector<std::uint32_t>& fill = s.degree;  // reused: degrees are no longer needed
+    std::vector<std::uint32_t>& fill = s.queue;
     fill.assign(s.key_start.begin(), s.key_start.end() - 1);
     for (std::uint32_t k = 0; k < m; ++k) s.source[fill[s.key[k]]++] = k;
   }
-  // Blocks per class; the hub class is one block, done by one thread in list order.
   s.blocks.clear();
-  s.group_first_block.clear();
-  for (std::uint32_t colour = 0; colour < kMaxColours; ++colour) {
-    const std::uint32_t lo = s.key_start[2 * colour], mid = s.key_start[2 * colour + 1];
-    const std::uint32_t hi = s.key_start[2 * colour + 2];
-    if (lo == hi) continue;
-    s.group_first_block.push_back(static_cast<std::uint32_t>(s.blocks.size()));
-    for (std::uint32_t b = lo; b < mid; b += kBlockRows) {
-      s.blocks.push_back({b, std::min(mid, b + kBlockRows), true});
-    }
-    for (std::uint32_t b = mid; b < hi; b += kBlockRows) {
-      s.blocks.push_back({b, std::min(hi, b + kBlockRows), false});
-    }
+  s.strips.clear();
+  const auto add_strip = [&](std::uint32_t key) {
+    Strip st{static_cast<std::uint32_t>(s.blocks.size()), 0, 0};
+    const std::uint32_t lo = s.key_start[key], mid = s.key_start[key + 1];
+    const std::uint32_t hi = key == hub_key ? mid : s.key_start[key + 2];
+    if (lo < mid) s.blocks.push_back({lo, mid, true});
+    if (mid < hi) s.blocks.push_back({mid, hi, false});
+    st.end_block = static_cast<std::uint32_t>(s.blocks.size());
+    st.rows = hi - lo;
+    if (st.rows > 0) s.strips.push_back(st);
+  };
+  s.phase_first_strip[0] = 0;
+  for (std::uint32_t r = 0; r < strips; ++r) {
+    if (r == even) s.phase_first_strip[1] = static_cast<std::uint32_t>(s.strips.size());
+    add_strip(2 * r);
   }
-  if (s.key_start[kHubKey] < m) {
-    s.group_first_block.push_back(static_cast<std::uint32_t>(s.blocks.size()));
-    s.blocks.push_back({s.key_start[kHubKey], m, true});
-  }
-  s.group_first_block.push_back(static_cast<std::uint32_t>(s.blocks.size()));
+  if (even == strips) s.phase_first_strip[1] = static_cast<std::uint32_t>(s.strips.size());
+  s.phase_first_strip[2] = static_cast<std::uint32_t>(s.strips.size());
+  add_strip(hub_key);
+  s.phase_first_strip[3] = static_cast<std::uint32_t>(s.strips.size());
   s.partial.resize(s.blocks.size());
-}
-
-// The order of the classes for this step: colour order (fixed) or a seeded permutation.
-void order_classes(SolverContext& ctx, Scratch& s) {
-  const auto groups = static_cast<std::uint32_t>(s.group_first_block.size() - 1);
-  s.group_order.resize(groups);
-  std::iota(s.group_order.begin(), s.group_order.end(), 0u);
-  if (ctx.settings.order == SweepOrder::random_each_step) {
-    ctx.rng.shuffle(std::span(s.group_order));
-  }
 }
 
 void gather(const SolverContext& ctx, Scratch& s) {
@@ -329,7 +413,16 @@ void scatter(SolverContext& ctx, const Scratch& s) {
   }
 }
 
-// The sweeps: classes one after the other, the blocks of a class shared among the threads.
+// The order of a sweep: the order of the three phases and the direction of the strips
+// (SweepOrder). Drawn by the thread that runs the step only.
+void draw_order(Rng& rng, Scratch& s) {
+  std::uint32_t order[kPhases] = {0, 1, 2};
+  rng.shuffle(std::span<std::uint32_t>(order));
+  std::copy(std::begin(order), std::end(order), s.phase_order);
+  s.backward = (rng.next() >> 63) != 0;
+}
+
+// The sweeps: phases one after the other, the strips of a phase shared among the threads.
 class Sweeper {
  public:
   Sweeper(SolverContext& ctx, Scratch& s) : ctx_(ctx), s_(s) {}
@@ -339,27 +432,52 @@ class Sweeper {
     const std::int64_t per_thread = std::max(1, ctx_.settings.rows_per_thread);
     const int threads = static_cast<int>(
         std::clamp<std::int64_t>(rows / per_thread, 1, std::max(1, ctx_.settings.threads)));
+    if (ctx_.settings.order == SweepOrder::fixed) {
+      std::iota(std::begin(s_.phase_order), std::end(s_.phase_order), 0u);
+      s_.backward = false;
+    } else if (ctx_.settings.order == SweepOrder::random_each_step) {
+      draw_order(ctx_.rng, s_);
+    }
     begin_sweep();
     if (threads == 1) {
       while (!done_) {
-        for (const std::uint32_t g : s_.group_order) {
-          for (std::uint32_t b = s_.group_first_block[g]; b < s_.group_first_block[g + 1]; ++b) {
-            do_block(b);
-          }
+        for (const std::uint32_t ph : s_.phase_order) {
+          do_strips(s_.phase_first_strip[ph], s_.phase_first_strip[ph + 1], s_.backward);
         }
         end_sweep();
         if (!done_) begin_sweep();
       }
     } else {
+      // A static share of each phase's strips, cut where the rows before it reach t/threads
+      // of the phase's rows; the hub phase goes to thread 0.
+      std::vector<std::uint32_t> cut(static_cast<std::size_t>(kPhases) * (threads + 1));
+      for (int ph = 0; ph < kPhases; ++ph) {
+        const std::uint32_t lo = s_.phase_first_strip[ph], hi = s_.phase_first_strip[ph + 1];
+        std::uint64_t total = 0;
+        for (std::uint32_t k = lo; k < hi; ++k) total += s_.strips[k].rows;
+        std::uint32_t* c = &cut[static_cast<std::size_t>(ph) * (threads + 1)];
+        c[0] = lo;
+        std::uint64_t before = 0;
+        std::uint32_t k = lo;
+        for (int t = 1; t < threads; ++t) {
+          const std::uint64_t goal =
+              ph == 2 ? total : total * static_cast<std::uint64_t>(t) / threads;
+          while (k < hi && before + s_.strips[k].rows / 2 < goal) before += s_.strips[k++].rows;
+          c[t] = k;
+        }
+        c[threads] = hi;
+      }
       s_.team.run(threads, [&](int t) {
         while (!done_) {
-          for (const std::uint32_t g : s_.group_order) {
-            // A static share of the class's blocks, as equal as the blocks allow.
-            const std::uint32_t lo = s_.group_first_block[g], hi = s_.group_first_block[g + 1];
-            const std::uint32_t n = hi - lo;
-            const std::uint32_t first = lo + n * static_cast<std::uint32_t>(t) / threads;
-            const std::uint32_t last = lo + n * static_cast<std::uint32_t>(t + 1) / threads;
-            for (std::uint32_t b = first; b < last; ++b) do_block(b);
+          // Read before the first barrier of the sweep, after which thread 0 may draw the next
+          // sweep's order (when the last phases are empty).
+          std::uint32_t order[kPhases];
+          std::copy(std::begin(s_.phase_order), std::end(s_.phase_order), order);
+          const bool backward = s_.backward;
+          for (const std::uint32_t ph : order) {
+            const std::uint32_t* c = &cut[static_cast<std::size_t>(ph) * (threads + 1)];
+            if (c[0] == c[threads]) continue;  // an empty phase needs no barrier
+            do_strips(c[t], c[t + 1], backward);
             s_.team.barrier();
           }
           if (t == 0) {
@@ -377,24 +495,34 @@ class Sweeper {
   void begin_sweep() {
     // The sums of sweep k serve the test after it (k ≥ min_sweeps) and ε Σ|P|/M in sweep k + 1.
     sums_ = stats_.sweeps + 2 >= ctx_.settings.min_sweeps;
-    if (ctx_.settings.order == SweepOrder::random_each_sweep) {
-      ctx_.rng.shuffle(std::span(s_.group_order));
+    if (ctx_.settings.order == SweepOrder::random_each_sweep) draw_order(ctx_.rng, s_);
+  }
+
+  void do_strips(std::uint32_t lo, std::uint32_t hi, bool backward) {
+    for (std::uint32_t k = lo; k < hi; ++k) {
+      const Strip& st = s_.strips[k];
+      if (backward) {
+        for (std::uint32_t b = st.end_block; b-- > st.first_block;) do_block(b, true);
+      } else {
+        for (std::uint32_t b = st.first_block; b < st.end_block; ++b) do_block(b, false);
+      }
     }
   }
 
-  void do_block(std::uint32_t b) {
+  void do_block(std::uint32_t b, bool backward) {
     const Block& block = s_.blocks[b];
     BodyVelocity* vel = ctx_.velocity.data();
     const BodyMass* mass = ctx_.mass.data();
     const double omega = ctx_.settings.relaxation;
+    const double eps = negligible_;
     if (sums_) {
       s_.partial[b] = block.write_i
-                          ? sweep_block<true, true>(s_, block, vel, mass, negligible_, omega)
-                          : sweep_block<false, true>(s_, block, vel, mass, negligible_, omega);
+                          ? sweep_block<true, true>(s_, block, backward, vel, mass, eps, omega)
+                          : sweep_block<false, true>(s_, block, backward, vel, mass, eps, omega);
     } else if (block.write_i) {
-      sweep_block<true, false>(s_, block, vel, mass, negligible_, omega);
+      sweep_block<true, false>(s_, block, backward, vel, mass, eps, omega);
     } else {
-      sweep_block<false, false>(s_, block, vel, mass, negligible_, omega);
+      sweep_block<false, false>(s_, block, backward, vel, mass, eps, omega);
     }
   }
 
@@ -445,8 +573,7 @@ class Sweeper {
 SolveStats solve_colored(SolverContext& ctx) {
   if (ctx.rows.empty()) return {};
   thread_local Scratch scratch;
-  if (!same_graph(ctx, scratch)) build_classes(ctx, scratch);
-  order_classes(ctx, scratch);
+  if (!same_graph(ctx, scratch)) build_strips(ctx, scratch);
   gather(ctx, scratch);
   const SolveStats stats = Sweeper(ctx, scratch).run();
   scatter(ctx, scratch);

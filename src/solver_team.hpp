@@ -1,11 +1,10 @@
 // The threads of the parallel solver (solver_colored.cpp): a team of workers kept by the thread
-// that steps a World, and the barrier between colour classes.
+// that steps a World, and the barrier between the phases of a sweep.
 //
-// Why not OpenMP: the barriers come every few tens of microseconds (one per colour class and
-// sweep), and on a shared machine a barrier that spins for long, as OpenMP runtimes do by
-// default, takes the core from the thread it waits for. This barrier spins for a few
-// microseconds, then sleeps on a condition variable; with more threads than cores it never
-// spins.
+// Why not OpenMP: the barriers come every few tens of microseconds (up to four per sweep), and on a
+// shared machine a barrier that spins for long, as OpenMP runtimes do by default, takes the core
+// from the thread it waits for. This barrier spins for a few microseconds, then sleeps on a
+// condition variable; with more threads than cores it never spins.
 #pragma once
 
 #include <atomic>

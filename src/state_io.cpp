@@ -14,7 +14,7 @@ namespace compacta {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x31415453504d4f43ull;  // "COMPST1" + version byte
+constexpr std::uint64_t kMagic = 0x32415453504d4f43ull;  // "COMPSTA" + version byte 2
 
 template <class T>
 void put(std::ostream& out, const T& value) {

@@ -10,16 +10,38 @@ StepStats World::step() {
   StepStats s;
   // 1. Free velocities: v_free = v + Δt M⁻¹ F_ext.
   integrate_external_forces(bodies_, settings_);
-  // 2. Candidate pairs within the alert distance, which covers the largest relative
-  //    displacement in one step.
-  s.alert = alert_distance();
-  find_contacts(s.alert);
+  // 2. Candidate pairs within their per-pair alert distance (M3): the lower bound, plus what the
+  //    pair's approach at the start of the step and the allowed velocity changes close in Δt.
+  s.alert = base_alert_distance();
+  find_contacts_per_pair(s.alert);
   // 3. Persistent contacts: frames frozen at the start of the step, gaps, necks, Delassus blocks.
   const NeckEvents broken = contacts_.update(candidates_, bodies_, settings_);
   // 4. Warm start: the previous step's impulses of persisting pairs.
   warm_start();
   // 5. Nonlinear Gauss–Seidel on the predicted-gap contact law.
-  const SolveStats solve = solve_contacts();
+  SolveStats solve = solve_contacts();
+  // 5b. A pair left without a row is exact as long as the solved velocities keep it open
+  //     (h' ≥ 0 with zero force, M2). That holds for every pair whose bodies changed velocity by
+  //     less than the extensions allowed; the pairs of the others are tested exactly, and those
+  //     that close get rows and the solve resumes, on the rows within two rows of them, from
+  //     where it stopped, until none is left (each round adds a pair; the cap only bounds a
+  //     pathological cascade). Every pair of the step thus obeys (M2) as if all had rows: the
+  //     alert decides which rows the sweeps visit, never which contacts can close. If the
+  //     solve had converged, one more solve over all rows makes (M11) cover the added rows.
+  bool resumed = false;
+  for (int round = 0; round < 64; ++round) {
+    contacts_.find_closing_pairs(search_, bodies_, free_velocity_, extension_, settings_, added_);
+    if (added_.empty()) break;
+    contacts_.insert(added_, bodies_, settings_);
+    solve.sweeps += solve_around(added_).sweeps;
+    resumed = true;
+  }
+  if (resumed && solve.converged) {
+    const SolveStats check = solve_contacts();
+    solve.sweeps += check.sweeps;
+    solve.residual = check.residual;
+    solve.converged = check.converged;
+  }
   // 6. Positions with the end-of-step velocities.
   integrate_positions(bodies_, settings_);
   // 7. Forces for output and the next warm start; necks of pairs that touched.

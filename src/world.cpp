@@ -108,19 +108,30 @@ void World::set_velocity(BodyId b, Vec2 v, double w) {
   bodies_.velocity[b.index] = {v, w};
 }
 
-double World::alert_distance() const {
+double World::base_alert_distance() const {
   double d_c = settings_.particle_material.cohesion_range;
   for (const auto& info : bodies_.info) {
     if (info.kind != BodyKind::disk) d_c = std::max(d_c, info.material.cohesion_range);
   }
+  // Necks must stay candidates up to d_c.
+  return std::max(settings_.alert_distance, 2.0 * d_c);
+}
+
+double World::alert_distance() const {
   // Two bodies approach each other by at most 2 v_max Δt per step; a factor 2 of margin for
-  // velocities raised by impulses within the step. Necks must stay candidates up to d_c.
-  const double sweep = 4.0 * max_speed(bodies_) * settings_.time_step;
-  return std::max({settings_.alert_distance, 2.0 * d_c, sweep});
+  // velocities raised by impulses within the step.
+  return std::max(base_alert_distance(), 4.0 * max_speed(bodies_) * settings_.time_step);
 }
 
 void World::find_contacts(double alert) {
   search_.find(bodies_, {alert, settings_.periodic_x, settings_.period_x}, candidates_);
+}
+
+void World::find_contacts_per_pair(double alert) {
+  alert_extensions(bodies_, settings_, 0.25 * alert, free_velocity_, extension_);
+  search_.find(bodies_,
+               {alert, settings_.periodic_x, settings_.period_x, settings_.time_step, extension_},
+               candidates_);
 }
 
 SolveStats World::solve_contacts() {
@@ -133,6 +144,15 @@ SolveStats World::solve_contacts() {
       break;
   }
   return solve_nlgs(ctx);
+}
+
+SolveStats World::solve_around(std::span<const CandidatePair> added) {
+  contacts_.gather_near(added, bodies_, near_);
+  SolverContext ctx{near_.rows, bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
+  const SolveStats stats =
+      settings_.solver.method == SolverMethod::colored ? solve_colored(ctx) : solve_nlgs(ctx);
+  contacts_.scatter_near(near_);
+  return stats;
 }
 
 void World::warm_start() {
@@ -172,9 +192,9 @@ std::vector<ContactView> World::contacts() const {
       v.point = bodies_.pose[r.j].x - (r.rj + 0.5 * c.gap) * r.n;
     }
     v.gap = c.gap;
-    v.force_n = c.force_n;
-    v.force_t = c.force_t;
-    v.torque_r = c.torque_r;
+    v.force_n = r.pn / settings_.time_step;
+    v.force_t = r.pt / settings_.time_step;
+    v.torque_r = r.pr / settings_.time_step;
     v.state = r.state;
     v.neck = c.neck;
     out.push_back(v);
@@ -185,9 +205,9 @@ std::vector<ContactView> World::contacts() const {
 Vec2 World::contact_force_on(BodyId b) const {
   Vec2 f{};
   const auto rows = contacts_.rows();
-  const auto info = contacts_.info();
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    const Vec2 fj = info[k].force_n * rows[k].n + info[k].force_t * perp(rows[k].n);
+    const double dt = settings_.time_step;
+    const Vec2 fj = (rows[k].pn / dt) * rows[k].n + (rows[k].pt / dt) * perp(rows[k].n);
     if (rows[k].j == b.index) f += fj;
     if (rows[k].i == b.index) f -= fj;
   }

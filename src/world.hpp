@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <span>
 #include <vector>
 
 #include "bodies.hpp"
@@ -24,7 +25,7 @@ struct StepStats {
   std::uint32_t closed = 0;    // of them held closed (h' = 0)
   std::uint64_t necks_formed = 0;
   std::uint64_t necks_broken = 0;
-  double alert = 0.0;  // alert distance used [length]
+  double alert = 0.0;  // lower bound of the per-pair alert distances (M3) [length]
 };
 
 // Totals since the World was made.
@@ -99,9 +100,13 @@ class World {
   void read_state(std::istream& in);
 
  private:
-  double alert_distance() const;
+  double alert_distance() const;       // global alert, 4 v_max Δt included (form_necks)
+  double base_alert_distance() const;  // max(alert_distance, 2 d_c): every pair below it
   void find_contacts(double alert);
+  void find_contacts_per_pair(double alert);
   SolveStats solve_contacts();
+  // Resumes the solve on the rows around the pairs just added (step.cpp, stage 5b).
+  SolveStats solve_around(std::span<const CandidatePair> added);
   void warm_start();
   void store_forces();
 
@@ -112,6 +117,12 @@ class World {
   ContactSet contacts_;
   Rng rng_;
   std::vector<std::uint32_t> order_;
+  // Scratch of the step (per body): free velocities and alert extensions (M3); pairs added
+  // after a solve.
+  std::vector<Vec2> free_velocity_;
+  std::vector<double> extension_;
+  std::vector<CandidatePair> added_;
+  NearRows near_;  // the rows solve_around() visits
   double time_ = 0.0;
   StepStats last_;
   RunStats run_;

@@ -21,7 +21,7 @@ struct Compaction {
   scenes::CompactionBox box;
 };
 
-Compaction make_compaction(SolverMethod method, int threads, int count) {
+Compaction make_compaction(SolverMethod method, int threads, int count, int strip_rows = 384) {
   WorldSettings ws;
   ws.time_step = 1e-2;
   ws.periodic_x = true;
@@ -32,6 +32,7 @@ Compaction make_compaction(SolverMethod method, int threads, int count) {
   ws.solver.method = method;
   ws.solver.threads = threads;
   ws.solver.rows_per_thread = 1;  // threads even on this small scene
+  ws.solver.strip_rows = strip_rows;
   Compaction c{std::make_unique<World>(ws), {}};
   const auto centres = scenes::ballistic_deposit({.count = count, .period_x = 16.0, .seed = 3});
   c.box =
@@ -56,18 +57,20 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-// For a given thread count the run is deterministic, and since the updates of one colour class
-// share no movable body and the stopping-rule sums are added in fixed blocks, it is also the
-// same for every thread count: 1, 2 and 3 threads give the same bits after every step (states,
-// contact forces, sweeps and residuals). Stepped in lockstep, which would also expose state
-// shared between worlds.
+// For a given thread count the run is deterministic, and since the strips of one phase share
+// no movable body, each strip is done in one order by one thread and the stopping-rule sums are
+// added in fixed blocks, it is also the same for every thread count: 1, 2 and 3 threads give
+// the same bits after every step (states, contact forces, sweeps and residuals). Strips of at
+// least 6 rows, so that this small scene has many (about 15) and the threads share each phase.
+// Stepped in lockstep, which would also expose state shared between worlds.
 TEST(ParallelSolver, BitIdenticalForAGivenThreadCountAndAcrossThreadCounts) {
   constexpr int kSteps = 30;
   constexpr int kCount = 40;
-  Compaction one = make_compaction(SolverMethod::colored, 1, kCount);
-  Compaction two_a = make_compaction(SolverMethod::colored, 2, kCount);
-  Compaction two_b = make_compaction(SolverMethod::colored, 2, kCount);
-  Compaction three = make_compaction(SolverMethod::colored, 3, kCount);
+  constexpr int kStripRows = 6;
+  Compaction one = make_compaction(SolverMethod::colored, 1, kCount, kStripRows);
+  Compaction two_a = make_compaction(SolverMethod::colored, 2, kCount, kStripRows);
+  Compaction two_b = make_compaction(SolverMethod::colored, 2, kCount, kStripRows);
+  Compaction three = make_compaction(SolverMethod::colored, 3, kCount, kStripRows);
   const double y0 = one.world->position(one.box.piston).y;
   for (int k = 0; k < kSteps; ++k) {
     const StepStats s1 = one.world->step();
@@ -147,6 +150,30 @@ TEST(ParallelSolver, SameCompactionAsTheSequentialSolver) {
   EXPECT_GT(drop_seq, 1.0) << "the deposit was compacted";
   EXPECT_NEAR(drop_par, drop_seq, 0.02 * drop_seq);
   for (const ContactView& c : par.world->contacts()) EXPECT_GT(c.gap, -1e-3);
+}
+
+// Physically equivalent whatever the strips: the strip size changes the order of the sweep
+// (and so the bits), not the solution. Three strip sizes (one strip; strips of 24 and of 6
+// rows), each on two threads: every step converged, the same descent of the piston within 2 %,
+// and no gap below −1e-3 r.
+TEST(ParallelSolver, SameCompactionWhateverTheStrips) {
+  constexpr int kSteps = 250;
+  Compaction one_strip = make_compaction(SolverMethod::colored, 2, 80, 1 << 20);
+  Compaction medium = make_compaction(SolverMethod::colored, 2, 80, 24);
+  Compaction small = make_compaction(SolverMethod::colored, 2, 80, 6);
+  const double y0 = one_strip.world->position(one_strip.box.piston).y;
+  for (int k = 0; k < kSteps; ++k) {
+    one_strip.world->step();
+    medium.world->step();
+    small.world->step();
+  }
+  const double drop = y0 - one_strip.world->position(one_strip.box.piston).y;
+  EXPECT_GT(drop, 1.0) << "the deposit was compacted";
+  for (const Compaction* c : {&one_strip, &medium, &small}) {
+    EXPECT_EQ(c->world->run_stats().steps_at_cap, 0u);
+    EXPECT_NEAR(y0 - c->world->position(c->box.piston).y, drop, 0.02 * drop);
+    for (const ContactView& v : c->world->contacts()) EXPECT_GT(v.gap, -1e-3);
+  }
 }
 
 }  // namespace

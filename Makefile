@@ -28,12 +28,15 @@ test: test-release test-asan
 test-slow: build
 	ctest --preset slow
 
-# The main job on the built-in default: shock compaction of a 300-disk cohesive ballistic
-# deposit (examples/shock.toml) into out/demo, replaced on every `make demo`.
+# The main job on the built-in default: the shock study of the paper (Fig. 6) at its quick size
+# (4 systems x 2 seeds x 10 stresses, plus the V_min and infinite-stress runs, 30-60 disks
+# each) into out/demo: report.md, summary.json (beta, beta_err, sigma_crossover), the
+# E~-sigma~ figure and every run; replaced on every `make demo`. Full size: compacta study
+# shock --out DIR (docs/studies.md), which resumes an interrupted study.
 demo: build
 	rm -rf out/demo
-	./build/release/apps/compacta run examples/shock.toml --out out/demo
-	@echo 'results: out/demo/summary.json, out/demo/final.png, out/demo/series.csv'
+	./build/release/apps/compacta study shock --quick --out out/demo
+	@echo 'results: out/demo/report.md, out/demo/summary.json, out/demo/shock_fig6.png'
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

@@ -306,7 +306,8 @@ bool Run::step_protocol() {
   // tolerance (forces of a capped step are not a solution) and the piston is held by the
   // particles with the applied stress. A kinetic criterion alone accepts a still packing whose
   // forces are far from balance.
-  const bool still = std::abs(piston_vy) < p.rest_velocity && world_->last_step().converged &&
+  const bool still = std::abs(piston_vy) < p.rest_velocity &&
+                     (world_->last_step().converged || !p.rest_converged) &&
                      packing_kinetic_energy(*world_, box_) / n <
                          p.rest_energy * s_.particles.cohesion_force * s_.packing.radius;
   const double load = piston_load();

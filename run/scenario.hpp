@@ -50,14 +50,15 @@ struct ProtocolSpec {
   double stress_end = 10.0;           // quasi-static: last σ̃ level [1]
   int levels = 10;                    // quasi-static: number of log-spaced levels [1]
   double max_time = 1e4;              // a run (or a quasi-static level) stops at this time [time]
-  // At rest: during rest_time, every step converged, the kinetic energy per particle (free
-  // spins of untouched disks left out) below rest_energy, |piston velocity| below
-  // rest_velocity, and the stress of the particles on the piston within rest_stress_tolerance
-  // (relative) of the applied one.
+  // At rest: during rest_time, every step converged (unless rest_converged is false), the kinetic
+  // energy per particle (free spins of untouched disks left out) below rest_energy, |piston
+  // velocity| below rest_velocity, and the stress of the particles on the piston within
+  // rest_stress_tolerance (relative) of the applied one.
   double rest_energy = 1e-8;            // [F_c r] per particle
   double rest_velocity = 1e-4;          // [length/time]
-  double rest_stress_tolerance = 1e-2;  // [1]
+  double rest_stress_tolerance = 5e-2;  // [1] (forces converge to ~10²–10³ ε, docs/formats.md)
   double rest_time = 1.0;               // [time]
+  bool rest_converged = true;           // require converged steps (off: V_min studies only)
 };
 
 struct OutputSpec {

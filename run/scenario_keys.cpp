@@ -240,6 +240,9 @@ std::vector<ScenarioKey> make_keys() {
       "protocol.rest_stress_tolerance", "1",
       "at rest: |piston stress - applied| / applied below (shock, vmin, quasi-static)",
       [](Scenario& s) -> double& { return s.protocol.rest_stress_tolerance; }, 0.0, kInf, true));
+  k.push_back(boolean("protocol.rest_converged",
+                      "at rest: every step of the window met the solver tolerance",
+                      [](Scenario& s) -> bool& { return s.protocol.rest_converged; }));
   k.push_back(real("protocol.rest_time", "time",
                    "at rest: converged steps and every criterion above hold this long",
                    [](Scenario& s) -> double& { return s.protocol.rest_time; }));

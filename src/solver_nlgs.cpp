@@ -19,7 +19,8 @@ struct SweepSums {
 
 // One Gauss–Seidel update of contact c (contact_law.hpp).
 // A change of state counts against convergence only where the contact carries a force above
-// `negligible` (R̂_n Δt): at zero force, round-off decides between open and closed.
+// `negligible` (ε Σ|R|/M, an impulse): at zero force, round-off decides between open and
+// closed ...
 inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
                            std::span<const BodyMass> mass, double negligible, SweepSums& sums) {
   BodyVelocity& bi = vel[c.i];
@@ -60,14 +61,20 @@ inline void update_contact(ContactRow& c, std::span<BodyVelocity> vel,
   bi.w -= mi.inv_inertia * (dr + c.ri * dt);
 
   const double torque_scale = 1.0 / c.rj;
-  sums.change += std::abs(dn) + std::abs(dt) + std::abs(dr) * torque_scale;
+  const double change = std::abs(dn) + std::abs(dt) + std::abs(dr) * torque_scale;
+  sums.change += change;
   sums.total += std::abs(pn) + std::abs(tr.t) + std::abs(tr.r) * torque_scale;
   sums.cohesion += c.cohesion_impulse;
   sums.roundoff += (std::abs(bi.v.x) + std::abs(bi.v.y) + std::abs(bj.v.x) + std::abs(bj.v.y) +
                     c.ri * std::abs(bi.w) + c.rj * std::abs(bj.w) + std::abs(c.un_target)) /
                    c.w_nn;
+  // ... and where this update moved the contact's impulse by more than ε Σ|R|/M (the same
+  // rule as solver_colored.cpp): a contact held at a Coulomb or rolling bound flips between
+  // sticking and sliding on changes far below the tolerance, and a resting dense packing would
+  // never stop (seen: 1000-sweep cap every other step at residual 3e-5 < ε = 1e-4).
   const double phat_old = c.pn + c.cohesion_impulse;
-  sums.state_changed |= state != c.state && std::max(phat, phat_old) > negligible;
+  sums.state_changed |=
+      state != c.state && std::max(phat, phat_old) > negligible && change > negligible;
   c.pn = pn;
   c.pt = tr.t;
   c.pr = tr.r;

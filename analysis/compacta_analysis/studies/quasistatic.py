@@ -60,6 +60,7 @@ def plan(quick: bool) -> list[RunSpec]:
                     "rest_velocity": 5e-4,
                     "rest_energy": 1e-5,
                     "rest_time": 10.0,
+                    **common.STUDY_BALANCE,
                 },
                 "solver": {"time_step": common.DT0},
                 "output": {"series_interval": 1.0, "profile_interval": 0.0},

@@ -348,6 +348,9 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
             + (" …" if len(limited) > 12 else ""),
             "",
         )
+    balance_text, balance = common.balance_note(loaded)
+    if balance_text:
+        rep.add(balance_text, "")
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
 
@@ -422,6 +425,7 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         "offset_fit": offset.__dict__ if offset else None,
         "broken_fit": broken.__dict__ if broken else None,
         "runs": common.wall_times(loaded),
+        "balance": balance,
         "notes": notes,
     }
     report_mod.write(ctx.out, rep, summary)

@@ -311,7 +311,10 @@ bool Run::step_protocol() {
                      packing_kinetic_energy(*world_, box_) / n <
                          p.rest_energy * s_.particles.cohesion_force * s_.packing.radius;
   const double load = piston_load();
-  const double stress_floor = 1e-3 * s_.particles.cohesion_force / s_.packing.radius;
+  // Relative to the larger of the load and the cohesive stress F_c/r: the solver's tolerance is
+  // relative to the total impulse, which below σ̃ ~ 1 the necks' forces dominate (measured at
+  // ε = 1e-4: piston-stress jitter ±0.008 F_c/r at σ̃ = 0.03, ±0.03 at σ̃ = 1).
+  const double stress_floor = s_.particles.cohesion_force / s_.packing.radius;
   const bool balanced =
       p.kind == ProtocolKind::strain || std::abs(piston_contact_stress(*world_, box_) - load) <=
                                             p.rest_stress_tolerance * std::max(load, stress_floor);

@@ -238,7 +238,7 @@ std::vector<ScenarioKey> make_keys() {
       [](Scenario& s) -> double& { return s.protocol.rest_velocity; }, 0.0, kInf, true));
   k.push_back(real(
       "protocol.rest_stress_tolerance", "1",
-      "at rest: |piston stress - applied| / applied below (shock, vmin, quasi-static)",
+      "at rest: |piston stress - load| / max(load, F_c/r) below (shock, vmin, quasi-static)",
       [](Scenario& s) -> double& { return s.protocol.rest_stress_tolerance; }, 0.0, kInf, true));
   k.push_back(boolean("protocol.rest_converged",
                       "at rest: every step of the window met the solver tolerance",

@@ -260,26 +260,34 @@ def read_study_summary(path: Path) -> dict[str, Any] | None:
         return None
 
 
-def balance_note(loaded: dict[str, Run]) -> tuple[str, dict[str, Any]]:
-    """How well the final states carry the piston load (summary final.piston_balance =
-    σ_piston/σ_applied) and how many steps hit the sweep cap, over the loaded runs."""
-    b = [r.summary.get("final", {}).get("piston_balance") for r in loaded.values()]
+def balance_note(loaded: dict[str, Run], kinds: tuple[str, ...] = ("shock", "limit")) -> tuple[str, dict[str, Any]]:
+    """How well the final states of the runs that came to rest carry the piston load
+    (final.piston_balance = σ_piston/load; the rest rule bounds |σ_piston − load| by
+    rest_stress_tolerance × max(load, F_c/r)), and how many steps of all runs hit the sweep cap.
+    Runs of other kinds (V_min: no balance criterion) and runs stopped at max_time are left out
+    of the balance range."""
+    rest = [r for r in loaded.values()
+            if r.at_rest and r.spec.meta.get("kind", "shock") in kinds]
+    b = [r.summary.get("final", {}).get("piston_balance") for r in rest]
     b = [float(x) for x in b if x is not None]
     steps = sum(int(r.summary.get("steps", 0)) for r in loaded.values())
     capped = sum(int(r.summary.get("steps_at_sweep_cap", 0)) for r in loaded.values())
     info = {
         "piston_balance_min": min(b, default=None),
         "piston_balance_max": max(b, default=None),
+        "runs_at_rest": len(b),
         "steps": steps,
         "steps_at_sweep_cap": capped,
     }
     if not b:
         return "", info
     text = (
-        f"Final piston stress over applied stress (1 = balanced): {min(b):.3f} … {max(b):.3f} "
-        f"over {len(b)} runs; {capped} of {steps} steps ({100.0 * capped / max(steps, 1):.2g} %) "
-        "stopped at the sweep cap. At ε = 10⁻⁴ the stresses of a resting jammed packing jitter by "
-        "a few % from step to step; ν, which the study measures, does not."
+        f"Final piston stress over applied stress (1 = balanced) of the {len(b)} shock runs that "
+        f"came to rest: {min(b):.3f} … {max(b):.3f} (below σ̃ = 1 the tolerance is one of F_c/r, "
+        f"not of the load). {capped} of {steps} steps of all runs "
+        f"({100.0 * capped / max(steps, 1):.2g} %) stopped at the sweep cap. At ε = 10⁻⁴ the "
+        "stresses of a resting jammed packing jitter by a few % from step to step; ν, which the "
+        "study measures, does not."
     )
     return text, info
 

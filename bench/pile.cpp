@@ -6,7 +6,10 @@
 //   compacta-bench-pile --check [--count 1000] [--steps 200]   staged step == World::step?
 // Prints one line of key=value pairs. "contacts" are the touching (closed) contacts, as Box2D
 // counts manifold points; "rows" are all rows of the contact problem (candidate pairs within
-// the alert distance), which the sweep visits too.
+// their per-pair alert distance, and the pairs stage 5b added), which the sweep visits too.
+// prof_ms_solve is stage 5 (the solve over all rows, solver_ms_per_step); prof_ms_resolve is
+// stage 5b (rows for the pairs the solved velocities close, the solve resumed around them), in
+// ms_per_step but not in the solver time or the solver's update rates.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -57,26 +60,39 @@ double rms_speed(const Bodies& b) {
 }
 
 // The staged step against World::step on the same pile: the same bits, or the first difference.
+// Also counts the steps whose stage 5b added rows, so that a pass says whether it was exercised.
 int check(const PileSettings& ps, int steps) {
   World world(pile_world_settings(ps));
   build_pile(world, ps);
   StagedWorld staged(world);
+  int resolved_steps = 0;
+  std::uint64_t added = 0;
   for (int k = 0; k < steps; ++k) {
-    world.step();
-    staged.step();
-    for (std::uint32_t b = 0; b < world.body_count(); ++b) {
-      const Vec2 x = world.bodies().pose[b].x;
-      const Vec2 y = staged.bodies().pose[b].x;
-      const BodyVelocity& u = world.bodies().velocity[b];
-      const BodyVelocity& v = staged.bodies().velocity[b];
+    const StepStats a = world.step();
+    const SolveStats b = staged.step();
+    resolved_steps += staged.last_resolve().rounds > 0 ? 1 : 0;
+    added += staged.last_resolve().added;
+    if (a.sweeps != b.sweeps || a.contacts != staged.contact_set().size()) {
+      std::printf("check=mismatch step=%d sweeps=%d/%d rows=%u/%zu\n", k, a.sweeps, b.sweeps,
+                  a.contacts, staged.contact_set().size());
+      return 1;
+    }
+    for (std::uint32_t body = 0; body < world.body_count(); ++body) {
+      const Vec2 x = world.bodies().pose[body].x;
+      const Vec2 y = staged.bodies().pose[body].x;
+      const BodyVelocity& u = world.bodies().velocity[body];
+      const BodyVelocity& v = staged.bodies().velocity[body];
       if (std::memcmp(&x, &y, sizeof x) != 0 || std::memcmp(&u, &v, sizeof u) != 0) {
-        std::printf("check=mismatch step=%d body=%u\n", k, b);
+        std::printf("check=mismatch step=%d body=%u\n", k, body);
         return 1;
       }
     }
   }
-  std::printf("check=ok N=%d steps=%d method=%s threads=%d\n", ps.count, steps,
-              method_name(ps.method), ps.threads);
+  std::printf(
+      "check=ok N=%d steps=%d method=%s threads=%d steps_with_added_rows=%d "
+      "rows_added=%llu\n",
+      ps.count, steps, method_name(ps.method), ps.threads, resolved_steps,
+      static_cast<unsigned long long>(added));
   return 0;
 }
 
@@ -126,7 +142,7 @@ int main(int argc, char** argv) {
   const double height_start = mean_height(w.bodies());
   w.times = {};
   std::vector<double> step_ms;
-  double rows = 0.0, closed = 0.0, candidates = 0.0;
+  double rows = 0.0, closed = 0.0, candidates = 0.0, added = 0.0, resolve_sweeps = 0.0;
   const double cpu0 = process_cpu_seconds();
   for (int k = 0; k < timed; ++k) {
     const double before = w.times.total();
@@ -135,11 +151,15 @@ int main(int argc, char** argv) {
     rows += static_cast<double>(w.contact_set().size());
     closed += closed_contacts(w.contact_set());
     candidates += static_cast<double>(w.candidates());
+    added += w.last_resolve().added;
+    resolve_sweeps += w.last_resolve().sweeps;
   }
   const double cpu_s = process_cpu_seconds() - cpu0;
   rows /= timed;
   closed /= timed;
   candidates /= timed;
+  added /= timed;
+  resolve_sweeps /= timed;
   const StageTimes& t = w.times;
   std::vector<double> sorted = step_ms;
   std::sort(sorted.begin(), sorted.end());
@@ -156,7 +176,8 @@ int main(int argc, char** argv) {
       "contact_updates_per_s_solver=%.4g row_updates_per_s_solver=%.4g "
       "contact_updates_per_s=%.4g us_per_step_per_contact=%.5f "
       "prof_ms_integrate=%.4f prof_ms_search=%.4f prof_ms_contacts=%.4f "
-      "prof_ms_warm_start=%.4f prof_ms_solve=%.4f prof_ms_store=%.4f "
+      "prof_ms_warm_start=%.4f prof_ms_solve=%.4f prof_ms_resolve=%.4f prof_ms_store=%.4f "
+      "resolve_rows_added_per_step=%.2f resolve_sweeps_per_step=%.2f "
       "mean_height_start_timed=%.5f mean_height_end=%.5f rms_speed_end=%.5f "
       "max_rss_kib=%ld rss_kib_end=%ld bytes_per_particle=%.0f\n",
       ps.count, ps.width, steps, timed, ps.sweeps, method_name(ps.method), ps.threads,
@@ -164,7 +185,7 @@ int main(int argc, char** argv) {
       1e3 * cpu_s / timed, 1e3 * solve_s, closed * ps.sweeps / solve_s, rows * ps.sweeps / solve_s,
       closed * ps.sweeps / step_s, 1e6 * step_s / closed, 1e3 * t.integrate / timed,
       1e3 * t.search / timed, 1e3 * t.contacts / timed, 1e3 * t.warm_start / timed, 1e3 * solve_s,
-      1e3 * t.store / timed, height_start, mean_height(w.bodies()), rms_speed(w.bodies()),
-      ru.ru_maxrss, rss_after, per_particle);
+      1e3 * t.resolve / timed, 1e3 * t.store / timed, added, resolve_sweeps, height_start,
+      mean_height(w.bodies()), rms_speed(w.bodies()), ru.ru_maxrss, rss_after, per_particle);
   return 0;
 }

@@ -1,11 +1,14 @@
 // The time step of src/step.cpp, stage by stage with a clock on each stage: the benchmarks'
 // counterpart of Box2D's b2Profile. It runs the engine's own stage functions (integrate.hpp,
 // neighbour_search.hpp, contact_set.hpp, the solvers) on a copy of a World's bodies, so the
-// solver time can be measured apart from the rest of the step. For scenes without cohesion
-// (the pile) it gives the same bits as World::step; `compacta-bench-pile --check` verifies it.
+// solver time can be measured apart from the rest of the step. It performs World::step's stages
+// in World::step's order, stage 5b (rows for the pairs the solved velocities close, and the solve
+// resumed around them) included, so a World that has not stepped yet and its StagedWorld give the
+// same bits; `compacta-bench-pile --check` verifies it.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "contact_set.hpp"
@@ -23,9 +26,22 @@ struct StageTimes {
   double search = 0.0;      // stage 2: candidate pairs
   double contacts = 0.0;    // stage 3: persistent contacts, frames, Delassus blocks
   double warm_start = 0.0;  // stage 4
-  double solve = 0.0;       // stage 5
-  double store = 0.0;       // stage 7: forces kept
-  double total() const { return integrate + search + contacts + warm_start + solve + store; }
+  double solve = 0.0;       // stage 5: the solve over all rows
+  // Stage 5b: the check for pairs the solved velocities close, their rows, the solves resumed
+  // around them and, if rows were added to a converged solve, the solve over all rows again.
+  double resolve = 0.0;
+  double store = 0.0;  // stage 7: forces kept, necks formed on contact
+  double total() const {
+    return integrate + search + contacts + warm_start + solve + resolve + store;
+  }
+};
+
+// Stage 5b of the last step: what it did.
+struct ResolveStats {
+  int rounds = 0;           // rounds that added rows (at most 64)
+  std::uint32_t added = 0;  // rows added
+  int sweeps = 0;           // sweeps of the resumed solves and of the final solve
+  bool full_solve = false;  // the solve over all rows ran again
 };
 
 class StagedWorld {
@@ -34,6 +50,7 @@ class StagedWorld {
   // in a World that has not stepped yet).
   explicit StagedWorld(const World& world);
 
+  // One step; the stats are World::step's (sweeps of stages 5 and 5b together).
   SolveStats step();
 
   const Bodies& bodies() const { return bodies_; }
@@ -41,6 +58,7 @@ class StagedWorld {
   const WorldSettings& settings() const { return settings_; }
   void set_solver(const SolverSettings& s) { settings_.solver = s; }
   std::size_t candidates() const { return candidates_.size(); }
+  const ResolveStats& last_resolve() const { return resolve_; }
   StageTimes times;
 
  private:
@@ -51,6 +69,15 @@ class StagedWorld {
   ContactSet contacts_;
   Rng rng_;
   std::vector<std::uint32_t> order_;
+  // World's scratch of the step: free velocities, alert extensions, added pairs, the rows of a
+  // resumed solve.
+  std::vector<Vec2> free_velocity_;
+  std::vector<double> extension_;
+  std::vector<CandidatePair> added_;
+  NearRows near_;
+  ResolveStats resolve_;
+
+  SolveStats solve(std::span<ContactRow> rows);
 };
 
 // Contacts of a contact set held closed (R̂_n > 0 or at the bound): the touching contacts that

@@ -116,12 +116,12 @@ def main():
         target("solver contact updates/s >= 2x Box2D", f"{case} (N={n})",
                "touching contacts x sweeps / solver s", c, "box2d", b, ratio(c, b), 2.0,
                f"{reps(case, 'compacta', 'ms_per_step')} reps",
-               f"the sweep also visits the open rows within the alert distance: "
+               f"the sweep also visits the open rows within the per-pair alert distance: "
                f"{fmt(rows_per)} rows per touching contact; per row see the next line")
         r = med(case, "compacta", "row_updates_per_s_solver")
         target("(same, every row the sweep visits)", f"{case} (N={n})",
                "contact rows x sweeps / solver s", r, "box2d", b, ratio(r, b), 2.0,
-               "rows include pairs within the alert distance",
+               "rows include pairs within the per-pair alert distance",
                "an open row costs 8 flops, a closed one about 60 in double precision against "
                "Box2D's 30 in float (see 'What limits the sweep')")
     # Whole step.
@@ -129,12 +129,13 @@ def main():
                     ("pile_collapse_40000", "4e4")):
         c = med(case, "compacta", "ms_per_step")
         b = med(case, "box2d", "ms_per_step")
-        parts = {k: med(case, "compacta", f"prof_ms_{k}") for k in ("search", "contacts", "solve")}
+        parts = {k: med(case, "compacta", f"prof_ms_{k}")
+                 for k in ("search", "contacts", "solve", "resolve")}
+        parts = {k: x for k, x in parts.items() if x is not None}  # no resolve in older runs
         why = ""
-        if c and all(parts.values()):
+        if c and all(parts.get(k) for k in ("search", "contacts", "solve")):
             why = ("compacta's step: " + ", ".join(f"{k} {100 * x / c:.0f} %" for k, x in parts.items())
-                   + "; the search and the contact rows (alert distance 4 v_max dt) cost as much as "
-                   "the 8 sweeps")
+                   + " (resolve: stage 5b, rows for the pairs the solve would close)")
         target("step time <= 1/2 Box2D", f"{case} (N={n})", "ms per step (Box2D / compacta)",
                c, "box2d", b, ratio(b, c), 2.0, "", why)
     # Scaling of the cost per contact.
@@ -153,8 +154,8 @@ def main():
         target("memory per particle <= 1 KiB", case, "peak RSS bytes / particle", per,
                "box2d" if b else "", None if b is None else b * 1024.0 / n,
                ratio(1024.0, per), 1.0, "whole process, contacts included",
-               "every pair within the alert distance is a row, kept twice (this step and the "
-               "last: 2 x 184 bytes), plus the packed copy of the sweep (128 bytes) and the "
+               "every pair within its per-pair alert distance is a row (one copy: ContactRow "
+               "and ContactInfo), plus the packed copy of the sweep (128 bytes) and the "
                "neighbour search's cells")
     # Siconos.
     c = med("pile_siconos_500", "compacta", "ms_per_step")

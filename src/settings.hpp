@@ -74,8 +74,12 @@ struct WorldSettings {
   // Particle–particle contact law. Walls carry their own Material.
   Material particle_material{};
   NeckFormation neck_formation = NeckFormation::on_contact;
-  // Pairs closer than this gap enter the contact problem [length]. The engine widens it every
-  // step to cover twice the largest predicted relative displacement, so no impact is missed.
+  // Lower bound of the per-pair alert distance [length] (PHYSICS.md §2, M3): every pair whose gap
+  // is below max(alert_distance, 2 d_c) gets a row. The engine does not widen it globally: each
+  // pair's alert adds its own approach in Δt and its bodies' extensions, and after the solve
+  // (stage 5b) a pair the solved velocities would close gets a row and the solve resumes around
+  // it (up to 64 rounds a step), so no impact is missed: this value trades rows against those
+  // rounds.
   double alert_distance = 0.1;
   SolverSettings solver{};
 };

@@ -84,6 +84,12 @@ def plan(quick: bool) -> list[RunSpec]:
     for name, packing in packings(quick):
         lattice = not name.startswith("ballistic")
         extra = {"output": {"png": True}}
+        if lattice:
+            # The intact lattice (coordination 4, statically indeterminate) keeps the solver at
+            # its 1000-sweep cap with the piston stress jittering by ±25 % (measured: 256
+            # disks, σ̃ = 1, residual 3–5·10⁻⁴) while ν stays put to 10⁻⁸: the lattice runs
+            # stop on the piston speed alone; the report gives their balance.
+            extra["protocol"] = {"rest_stress_tolerance": 1e9}
         for x in s["fractal_stresses"] if lattice else s["stresses"]:
             specs.append(RunSpec(f"{name}_{common.sigma_id(x)}",
                                  scenario_toml.merge(common.shock(packing, x, tmax), extra),
@@ -238,6 +244,13 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 f" up to σ̃ = {aligned['sigma'].max():g} (its continuous vertical columns carry "
                 "the piston with normal forces only).", "")
         summary["aligned_fractal_compacted"] = moved
+    lattice_runs = {k: r for k, r in loaded.items() if not r.spec.meta.get("packing", "").startswith("ballistic")}
+    b = [r.summary.get("final", {}).get("piston_balance") for r in lattice_runs.values()]
+    b = [float(x) for x in b if x is not None]
+    if b:
+        rep.add(f"Final piston stress over applied stress of the fractal runs (no balance criterion, "
+                f"the solver at its cap in the intact lattice): {min(b):.2f} … {max(b):.2f}.", "")
+        summary["fractal_piston_balance"] = [min(b), max(b)]
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
     report_mod.write(ctx.out, rep, summary)

@@ -144,7 +144,7 @@ def main():
     target("step time per contact at 1e6 within 1.5x of 1e4", "pile_collapse 1e4 vs 1e6 (wide)",
            "us per step per touching contact (1e6 / 1e4, inverted)", z, "compacta 1e4", a,
            ratio(1.5 * a, z) if a and z else None, 1.0, "ratio = 1.5 x cost(1e4) / cost(1e6)",
-           "at 1e6 the rows (0.4 GB) and bodies stream from DRAM every sweep; at 1e4 they sit "
+           "at 1e6 the rows and bodies stream from DRAM every sweep; at 1e4 they sit "
            "in L3")
     # Memory per particle.
     for case, n in (("pile_collapse_wide_1000000", 1e6), ("pile_collapse_40000", 4e4)):

@@ -121,6 +121,12 @@ mass_ratio = 0.02
 [protocol]
 kind = "shock"
 stress = $1
+# Rest criteria scaled with the stress (velocities ~ sqrt(sigma~), energies ~ sigma~): the
+# defaults (1e-4, 1e-8 F_c r) sit inside the step-to-step jitter of a resting packing at
+# sigma~ = 10 and eps = 1e-4 (measured: |v_piston| 0.6e-5...1.6e-4, E_kin/N ~1e-8 at t = 335),
+# so a converged run would go on to max_time.
+rest_velocity = $(/usr/bin/python3 -c "print(1e-4 * max(1.0, $1) ** 0.5)")
+rest_energy = $(/usr/bin/python3 -c "print(1e-8 * max(1.0, $1))")
 [solver]
 time_step = 5e-3
 tolerance = 1e-4

@@ -136,7 +136,10 @@ TEST(Scenario, HelpListsEveryKeyWithItsDefault) {
 // The command line: `compacta check` exits 0 on a valid file and 2 with "file:line: key" on a
 // bad one; `compacta --help` prints every key.
 int run_command(const std::string& args, std::string& output) {
-  const std::string out_file = testing::TempDir() + "/cmd_out.txt";
+  // One file per test: ctest runs the tests of this file in parallel processes.
+  const std::string out_file = testing::TempDir() + "/cmd_out_" +
+                               testing::UnitTest::GetInstance()->current_test_info()->name() +
+                               ".txt";
   const int rc =
       std::system((std::string(COMPACTA_EXE) + " " + args + " >" + out_file + " 2>&1").c_str());
   std::ifstream in(out_file);

@@ -305,7 +305,8 @@ bool Run::step_protocol() {
   // At rest (docs/formats.md, protocol.rest_*): the packing does not move, the solver met its
   // tolerance (forces of a capped step are not a solution) and the piston is held by the
   // particles with the applied stress. A kinetic criterion alone accepts a still packing whose
-  // forces are far from balance.
+  // forces are far from balance. The cheap tests come first: the contact scans of the energy
+  // and the balance run only while the piston is still.
   const bool still = std::abs(piston_vy) < p.rest_velocity &&
                      (world_->last_step().converged || !p.rest_converged) &&
                      packing_kinetic_energy(*world_, box_) / n <
@@ -315,10 +316,9 @@ bool Run::step_protocol() {
   // relative to the total impulse, which below σ̃ ~ 1 the necks' forces dominate (measured at
   // ε = 1e-4: piston-stress jitter ±0.008 F_c/r at σ̃ = 0.03, ±0.03 at σ̃ = 1).
   const double stress_floor = s_.particles.cohesion_force / s_.packing.radius;
-  const bool balanced =
-      p.kind == ProtocolKind::strain || std::abs(piston_contact_stress(*world_, box_) - load) <=
-                                            p.rest_stress_tolerance * std::max(load, stress_floor);
-  const bool quiet = still && balanced;
+  const bool quiet = still && (p.kind == ProtocolKind::strain ||
+                               std::abs(piston_contact_stress(*world_, box_) - load) <=
+                                   p.rest_stress_tolerance * std::max(load, stress_floor));
   st_.quiet_steps = quiet ? st_.quiet_steps + 1 : 0;
   const std::uint64_t rest_steps = std::max<std::uint64_t>(1, steps_for(p.rest_time, s_.time_step));
   const bool at_rest = st_.quiet_steps >= rest_steps;

@@ -53,7 +53,7 @@ struct ProtocolSpec {
   // At rest: during rest_time, every step converged (unless rest_converged is false), the kinetic
   // energy per particle (free spins of untouched disks left out) below rest_energy, |piston
   // velocity| below rest_velocity, and the stress of the particles on the piston within
-  // rest_stress_tolerance (relative) of the applied one.
+  // rest_stress_tolerance × max(load, F_c/r) of the load (applied stress + piston weight).
   double rest_energy = 1e-8;            // [F_c r] per particle
   double rest_velocity = 1e-4;          // [length/time]
   double rest_stress_tolerance = 5e-2;  // [1] (forces converge to ~10²–10³ ε, docs/formats.md)

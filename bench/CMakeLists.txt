@@ -14,3 +14,6 @@ target_link_libraries(compacta-bench-pile PRIVATE compacta_bench)
 
 add_executable(compacta-bench-shock shock.cpp)
 target_link_libraries(compacta-bench-shock PRIVATE compacta_bench)
+
+add_executable(compacta-bench-solvers solve_variants.cpp)
+target_link_libraries(compacta-bench-solvers PRIVATE compacta_bench)

@@ -37,8 +37,8 @@ class Args {
   SolverMethod method(SolverMethod fallback) const {
     const char* v = find("--method");
     if (!v) return fallback;
-    if (!std::strcmp(v, "gauss_seidel")) return SolverMethod::gauss_seidel;
-    if (!std::strcmp(v, "colored")) return SolverMethod::colored;
+    if (!std::strcmp(v, "sequential")) return SolverMethod::sequential;
+    if (!std::strcmp(v, "strips")) return SolverMethod::strips;
     throw std::invalid_argument(std::string("unknown --method ") + v);
   }
   SweepOrder order(SweepOrder fallback) const {
@@ -47,7 +47,15 @@ class Args {
     if (!std::strcmp(v, "random_each_sweep")) return SweepOrder::random_each_sweep;
     if (!std::strcmp(v, "random_each_step")) return SweepOrder::random_each_step;
     if (!std::strcmp(v, "fixed")) return SweepOrder::fixed;
+    if (!std::strcmp(v, "symmetric_y")) return SweepOrder::symmetric_y;
     throw std::invalid_argument(std::string("unknown --order ") + v);
+  }
+  SolverAcceleration acceleration(SolverAcceleration fallback) const {
+    const char* v = find("--acceleration");
+    if (!v) return fallback;
+    if (!std::strcmp(v, "none")) return SolverAcceleration::none;
+    if (!std::strcmp(v, "anderson")) return SolverAcceleration::anderson;
+    throw std::invalid_argument(std::string("unknown --acceleration ") + v);
   }
 
  private:
@@ -56,7 +64,7 @@ class Args {
 };
 
 inline const char* method_name(SolverMethod m) {
-  return m == SolverMethod::colored ? "colored" : "gauss_seidel";
+  return m == SolverMethod::strips ? "strips" : "sequential";
 }
 
 inline const char* order_name(SweepOrder o) {
@@ -67,6 +75,8 @@ inline const char* order_name(SweepOrder o) {
       return "random_each_step";
     case SweepOrder::fixed:
       return "fixed";
+    case SweepOrder::symmetric_y:
+      return "symmetric_y";
   }
   return "?";
 }

@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "pile_scene.hpp"
-#include "solver_colored.hpp"
+#include "solver.hpp"
 #include "staged_step.hpp"
 
 namespace compacta::bench {
@@ -35,7 +35,7 @@ StagedWorld& settled_pile(int n, SolverMethod method, int threads) {
 
 void NeighbourSearchPile(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  StagedWorld& w = settled_pile(n, SolverMethod::gauss_seidel, 1);
+  StagedWorld& w = settled_pile(n, SolverMethod::sequential, 1);
   NeighbourSearch search;
   std::vector<CandidatePair> out;
   for (auto _ : state) {
@@ -58,10 +58,9 @@ void Solve(benchmark::State& state, SolverMethod method, int sweeps) {
   SolverSettings s = w.settings().solver;
   s.min_sweeps = s.max_sweeps = sweeps;
   Rng rng(1);
-  std::vector<std::uint32_t> order;
   for (auto _ : state) {
-    SolverContext ctx{rows, bodies.velocity, bodies.mass, s, rng, order};
-    const SolveStats st = method == SolverMethod::colored ? solve_colored(ctx) : solve_nlgs(ctx);
+    SolverContext ctx{rows, bodies.velocity, bodies.mass, bodies.pose, s, rng};
+    const SolveStats st = compacta::solve(ctx);
     benchmark::DoNotOptimize(st);
   }
   state.counters["rows"] = static_cast<double>(rows.size());
@@ -84,21 +83,21 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(NeighbourSearchPile)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Solve, gauss_seidel_1_sweep, SolverMethod::gauss_seidel, 1)
+BENCHMARK_CAPTURE(Solve, sequential_1_sweep, SolverMethod::sequential, 1)
     ->Args({1000, 1})
     ->Args({10000, 1})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Solve, gauss_seidel_8_sweeps, SolverMethod::gauss_seidel, 8)
+BENCHMARK_CAPTURE(Solve, sequential_8_sweeps, SolverMethod::sequential, 8)
     ->Args({1000, 1})
     ->Args({10000, 1})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(Solve, colored_1_sweep, SolverMethod::colored, 1)->Apply(sizes);
-BENCHMARK_CAPTURE(Solve, colored_8_sweeps, SolverMethod::colored, 8)->Apply(sizes);
-BENCHMARK_CAPTURE(StepPile, gauss_seidel, SolverMethod::gauss_seidel)
+BENCHMARK_CAPTURE(Solve, strips_1_sweep, SolverMethod::strips, 1)->Apply(sizes);
+BENCHMARK_CAPTURE(Solve, strips_8_sweeps, SolverMethod::strips, 8)->Apply(sizes);
+BENCHMARK_CAPTURE(StepPile, sequential, SolverMethod::sequential)
     ->Arg(1000)
     ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(StepPile, colored, SolverMethod::colored)
+BENCHMARK_CAPTURE(StepPile, strips, SolverMethod::strips)
     ->Arg(1000)
     ->Arg(10000)
     ->Unit(benchmark::kMicrosecond);

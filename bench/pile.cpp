@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   PileSettings ps;
   ps.count = args.integer("--count", 10000);
   ps.sweeps = args.integer("--sweeps", 8);
-  ps.method = args.method(SolverMethod::gauss_seidel);
+  ps.method = args.method(SolverMethod::sequential);
   ps.threads = args.integer("--threads", 1);
   ps.order = args.order(SweepOrder::random_each_sweep);
   ps.time_step = 1.0 / args.real("--rate", 60.0);

@@ -36,6 +36,8 @@ WorldSettings pile_world_settings(const PileSettings& s) {
   ws.solver.method = s.method;
   ws.solver.threads = s.threads;
   ws.solver.order = s.order;
+  // Box2D and Siconos are compared at a fixed number of plain sweeps.
+  ws.solver.acceleration = SolverAcceleration::none;
   return ws;
 }
 

@@ -32,7 +32,7 @@ struct PileSettings {
   // Lower bound of the alert distance [length]: the engine's default 0.1 is for r = 1, and the
   // pile's disks have r = 0.5 (0.1 r either way); the step widens it to 4 v_max Δt as needed.
   double alert_distance = 0.05;
-  SolverMethod method = SolverMethod::gauss_seidel;
+  SolverMethod method = SolverMethod::sequential;
   int threads = 1;
   SweepOrder order = SweepOrder::random_each_sweep;
 };

@@ -11,9 +11,11 @@ namespace compacta::bench {
 Scenario shock_scenario(const ShockBenchSettings& s) {
   Scenario sc;
   sc.seed = s.seed;
+  sc.time_step = s.time_step;
   sc.packing.count = s.count;
   sc.box.period_x = s.period_x;
-  sc.particles = {.friction = 0.3, .rolling_friction = 0.1, .cohesion_force = 1.0};
+  sc.particles = {
+      .friction = s.friction, .rolling_friction = s.rolling_friction, .cohesion_force = 1.0};
   sc.piston.mass_ratio = s.piston_ratio;
   sc.protocol.kind = ProtocolKind::shock;
   sc.protocol.stress = s.stress_tilde;
@@ -38,7 +40,7 @@ ShockScene make_shock_scene(const Scenario& s) {
   ws.period_x = packing.period_x;
   ws.particle_material = s.particles;
   ws.solver = s.solver;
-  ws.solver.seed = s.seed;
+  ws.solver.seed = s.solver.seed != 0 ? s.solver.seed : s.seed;
   scene.world = std::make_unique<World>(ws);
   scene.box = place_packing(*scene.world, s, packing);
   // Shock: the full stress σ = σ̃ F_c / r on the piston from t = 0 (paper Eq. 3, 2D).

@@ -4,7 +4,6 @@
 #include <chrono>
 
 #include "integrate.hpp"
-#include "solver_colored.hpp"
 
 namespace compacta::bench {
 
@@ -36,8 +35,8 @@ StagedWorld::StagedWorld(const World& world)
 
 // World::solve_contacts() and the solve of World::solve_around().
 SolveStats StagedWorld::solve(std::span<ContactRow> rows) {
-  SolverContext ctx{rows, bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
-  return settings_.solver.method == SolverMethod::colored ? solve_colored(ctx) : solve_nlgs(ctx);
+  SolverContext ctx{rows, bodies_.velocity, bodies_.mass, bodies_.pose, settings_.solver, rng_};
+  return compacta::solve(ctx);
 }
 
 // World::step (step.cpp), stage by stage.

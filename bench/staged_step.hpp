@@ -15,7 +15,7 @@
 #include "neighbour_search.hpp"
 #include "rng.hpp"
 #include "settings.hpp"
-#include "solver_nlgs.hpp"
+#include "solver.hpp"
 #include "world.hpp"
 
 namespace compacta::bench {
@@ -68,7 +68,6 @@ class StagedWorld {
   std::vector<CandidatePair> candidates_;
   ContactSet contacts_;
   Rng rng_;
-  std::vector<std::uint32_t> order_;
   // World's scratch of the step: free velocities, alert extensions, added pairs, the rows of a
   // resumed solve.
   std::vector<Vec2> free_velocity_;

@@ -61,7 +61,7 @@ WorldSettings world_settings(const Scenario& s, double period_x) {
     ws.particle_material.rolling_friction = 0.0;
   }
   ws.solver = s.solver;
-  ws.solver.seed = s.seed;
+  ws.solver.seed = s.solver.seed != 0 ? s.solver.seed : s.seed;
   return ws;
 }
 

@@ -86,7 +86,8 @@ struct Scenario {
   PistonSpec piston{};
   ProtocolSpec protocol{};
   double time_step = 5e-3;  // Δt [time]
-  SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000};
+  // The solver; solver.seed 0 takes the scenario's seed.
+  SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000, .seed = 0};
   double gravity = 0.0;  // g along −y [length/time²]
   OutputSpec output{};
   AnalysisSpec analysis{};

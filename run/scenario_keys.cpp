@@ -261,13 +261,24 @@ std::vector<ScenarioKey> make_keys() {
                                  [](Scenario& s) -> SweepOrder& { return s.solver.order; },
                                  {{"random_each_sweep", SweepOrder::random_each_sweep},
                                   {"random_each_step", SweepOrder::random_each_step},
-                                  {"fixed", SweepOrder::fixed}}));
+                                  {"fixed", SweepOrder::fixed},
+                                  {"symmetric_y", SweepOrder::symmetric_y}}));
+  k.push_back(integer<std::uint64_t>(
+      "solver.seed", "1", "seed of the sweep order (0: the scenario's seed)",
+      [](Scenario& s) -> std::uint64_t& { return s.solver.seed; }, 0, 9.0e15));
   k.push_back(choice<SolverMethod>(
-      "solver.method", "gauss_seidel (sequential) or colored (graph-coloured, parallel)",
+      "solver.method", "sequential (one thread) or strips (Gauss-Seidel in strips, parallel)",
       [](Scenario& s) -> SolverMethod& { return s.solver.method; },
-      {{"gauss_seidel", SolverMethod::gauss_seidel}, {"colored", SolverMethod::colored}}));
+      {{"sequential", SolverMethod::sequential}, {"strips", SolverMethod::strips}}));
+  k.push_back(choice<SolverAcceleration>(
+      "solver.acceleration", "acceleration of the sweeps: none or anderson (same solutions)",
+      [](Scenario& s) -> SolverAcceleration& { return s.solver.acceleration; },
+      {{"none", SolverAcceleration::none}, {"anderson", SolverAcceleration::anderson}}));
   k.push_back(integer<int>(
-      "solver.threads", "1", "threads of the colored solver (same results for any count)",
+      "solver.anderson_depth", "1", "sweeps mixed by Anderson acceleration",
+      [](Scenario& s) -> int& { return s.solver.anderson_depth; }, 1, 64));
+  k.push_back(integer<int>(
+      "solver.threads", "1", "threads of the strips solver (same results for any count)",
       [](Scenario& s) -> int& { return s.solver.threads; }, 1, 1024));
   k.push_back(real("gravity", "length/time^2", "gravity along -y (0: none)",
                    [](Scenario& s) -> double& { return s.gravity; }));

@@ -3,22 +3,27 @@
 #   neighbour_search candidate pairs (stage 2)
 #   contact_set      persistent contacts, frames, necks, Delassus blocks, warm start (3, 4, 7)
 #   contact_law      the local projection of one contact
-#   solver_nlgs      nonlinear Gauss–Seidel (stage 5)
-#   solver_colored   graph-coloured Gauss–Seidel, parallel (stage 5); solver_team its threads
+#   solver           stage 5: the contact problem; solver_kernel the one row update and stopping
+#                    rule; solver_sweep the iteration; solver_sequential and solver_strips the
+#                    orderings (one thread, parallel strips); solver_anderson the acceleration;
+#                    thread_team the threads of the strips
 #   world            the library API
 add_library(compacta_engine
   bodies.cpp
   contact_set.cpp
   integrate.cpp
   neighbour_search.cpp
-  solver_colored.cpp
-  solver_nlgs.cpp
-  solver_team.cpp
+  solver.cpp
+  solver_anderson.cpp
+  solver_sequential.cpp
+  solver_strips.cpp
+  solver_sweep.cpp
+  thread_team.cpp
   state_io.cpp
   step.cpp
   world.cpp
 )
 target_include_directories(compacta_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Threads of the coloured sweep (solver_team.cpp).
+# Threads of the strip sweep (thread_team.cpp).
 find_package(Threads REQUIRED)
 target_link_libraries(compacta_engine PUBLIC Threads::Threads)

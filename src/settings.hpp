@@ -29,17 +29,29 @@ enum class NeckFormation : std::uint8_t {
   within_range,
 };
 
-// Order in which the Gauss–Seidel sweep visits the contacts (PHYSICS.md §5).
+// Order in which the Gauss–Seidel sweep visits the contacts (PHYSICS.md §5, docs/physics.md §5).
 enum class SweepOrder : std::uint8_t {
-  random_each_sweep,  // a fresh seeded permutation every sweep (the default of §5)
+  random_each_sweep,  // a fresh seeded permutation every sweep
   random_each_step,   // one seeded permutation per step
   fixed,              // contact list order (sorted by body ids)
+  // Symmetric Gauss–Seidel along the compression axis: the contacts sorted by the height y of
+  // their midpoint (each key jittered once per step by a seeded uniform ±½ r̄, so that the
+  // sweep-order seed still varies the order), from the piston down to the floor, then back up.
+  // A load that enters at the piston crosses the whole packing in one sweep.
+  symmetric_y,
 };
 
-// Which solver runs stage 5 of the step (docs/performance.md compares them on the same scenes).
+// Which sweep runs stage 5 of the step (docs/performance.md compares them on the same scenes).
 enum class SolverMethod : std::uint8_t {
-  gauss_seidel,  // solver_nlgs.cpp: sequential, visits the contacts in a seeded permutation
-  colored,       // solver_colored.cpp: Gauss–Seidel in strips, parallel over `threads`
+  sequential,  // solver_sequential.cpp: one thread, the rows in SweepOrder
+  strips,      // solver_strips.cpp: Gauss–Seidel in strips of the contact graph, parallel
+};
+
+// Acceleration of the sweep (solver_anderson.cpp). Every variant keeps the exact contact law of
+// each row: the solutions, the fixed points of the sweep, are the same.
+enum class SolverAcceleration : std::uint8_t {
+  none,
+  anderson,  // Anderson mixing of the last `anderson_depth` sweeps, safeguarded and restarted
 };
 
 struct SolverSettings {
@@ -48,20 +60,22 @@ struct SolverSettings {
   int min_sweeps = 1;       // sweeps done before the stopping rule is tested [1]
   bool warm_start = true;   // start from the previous step's impulses of persisting pairs
   SweepOrder order = SweepOrder::random_each_sweep;
-  std::uint64_t seed = 1;  // seed of the sweep permutations
-  SolverMethod method = SolverMethod::gauss_seidel;
-  // colored: threads of the sweep [1] (solver_team.hpp); the results are the same bits for
+  std::uint64_t seed = 1;  // seed of the sweep order, apart from the packing's
+  SolverMethod method = SolverMethod::sequential;
+  SolverAcceleration acceleration = SolverAcceleration::none;
+  int anderson_depth = 5;  // sweeps mixed by Anderson acceleration [1]
+  // Compute the contact-law residual at the end of every solve (SolveStats::law_residual_*):
+  // one extra pass over the rows.
+  bool law_residual = true;
+  // strips: threads of the sweep [1] (thread_team.hpp); the results are the same bits for
   // every count.
   int threads = 1;
-  // colored: each strip of the parallel sweep holds at least this many rows [1]
+  // strips: each strip of the parallel sweep holds at least this many rows [1]
   // (docs/performance.md, "The parallel sweep"); changes the visiting order, not the solution.
   int strip_rows = 384;
-  // colored: fewer threads on small problems, at least this many contact rows each [1] (a
+  // strips: fewer threads on small problems, at least this many contact rows each [1] (a
   // thread with less work would mostly wait at the barriers between the phases).
   int rows_per_thread = 2048;
-  // colored: ω of projected over-relaxation [1], in (0, 2); 1 is plain Gauss–Seidel. The
-  // solutions are the same for every ω; docs/performance.md measures the sweeps it saves.
-  double relaxation = 1.0;
 };
 
 struct WorldSettings {

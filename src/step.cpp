@@ -41,6 +41,8 @@ StepStats World::step() {
     solve.sweeps += check.sweeps;
     solve.residual = check.residual;
     solve.converged = check.converged;
+    solve.law_residual_max = check.law_residual_max;
+    solve.law_residual_mean = check.law_residual_mean;
   }
   // 6. Positions with the end-of-step velocities.
   integrate_positions(bodies_, settings_);
@@ -55,6 +57,8 @@ StepStats World::step() {
   s.sweeps = solve.sweeps;
   s.residual = solve.residual;
   s.converged = solve.converged;
+  s.law_residual_max = solve.law_residual_max;
+  s.law_residual_mean = solve.law_residual_mean;
   s.contacts = static_cast<std::uint32_t>(contacts_.size());
   for (const auto& r : contacts_.rows()) s.closed += (r.state & kClosed) ? 1u : 0u;
   s.necks_formed = formed;

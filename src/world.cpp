@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "integrate.hpp"
-#include "solver_colored.hpp"
 
 namespace compacta {
 
@@ -135,22 +134,16 @@ void World::find_contacts_per_pair(double alert) {
 }
 
 SolveStats World::solve_contacts() {
-  SolverContext ctx{
-      contacts_.rows(), bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
-  switch (settings_.solver.method) {
-    case SolverMethod::colored:
-      return solve_colored(ctx);
-    case SolverMethod::gauss_seidel:
-      break;
-  }
-  return solve_nlgs(ctx);
+  SolverContext ctx{contacts_.rows(), bodies_.velocity, bodies_.mass,
+                    bodies_.pose,     settings_.solver, rng_};
+  return solve(ctx);
 }
 
 SolveStats World::solve_around(std::span<const CandidatePair> added) {
   contacts_.gather_near(added, bodies_, near_);
-  SolverContext ctx{near_.rows, bodies_.velocity, bodies_.mass, settings_.solver, rng_, order_};
-  const SolveStats stats =
-      settings_.solver.method == SolverMethod::colored ? solve_colored(ctx) : solve_nlgs(ctx);
+  SolverContext ctx{near_.rows,   bodies_.velocity, bodies_.mass,
+                    bodies_.pose, settings_.solver, rng_};
+  const SolveStats stats = solve(ctx);
   contacts_.scatter_near(near_);
   return stats;
 }

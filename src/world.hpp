@@ -12,7 +12,7 @@
 #include "neighbour_search.hpp"
 #include "rng.hpp"
 #include "settings.hpp"
-#include "solver_nlgs.hpp"
+#include "solver.hpp"
 
 namespace compacta {
 
@@ -26,6 +26,9 @@ struct StepStats {
   std::uint64_t necks_formed = 0;
   std::uint64_t necks_broken = 0;
   double alert = 0.0;  // lower bound of the per-pair alert distances (M3) [length]
+  // Contact-law residual at the end of the step (SolveStats), relative to its mean force.
+  double law_residual_max = 0.0;
+  double law_residual_mean = 0.0;
 };
 
 // Totals since the World was made.
@@ -116,7 +119,6 @@ class World {
   std::vector<CandidatePair> candidates_;
   ContactSet contacts_;
   Rng rng_;
-  std::vector<std::uint32_t> order_;
   // Scratch of the step (per body): free velocities and alert extensions (M3); pairs added
   // after a solve.
   std::vector<Vec2> free_velocity_;

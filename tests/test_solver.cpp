@@ -54,7 +54,7 @@ struct Balance {
   double max_rt = 0.0;  // largest |R_t| and |T_r|/r̄ of a contact: the torques are not trivial
 };
 
-// Per-disk balance from the contacts of the last step. Signs (solver_nlgs.cpp, update_contact):
+// Per-disk balance from the contacts of the last step. Signs (solver_kernel.hpp, update_row):
 // the impulse (P_n n + P_t t, P_r) acts on b, its opposite on a; the angular velocities change
 // by I_b⁻¹ (P_r − r_b P_t) on b and −I_a⁻¹ (P_r + r_a P_t) on a. So the torque on b is
 // T_r − r_b R_t and on a −T_r − r_a R_t (r_a = 0 for a wall).
@@ -80,7 +80,7 @@ Balance balance(const World& w, const std::vector<BodyId>& disks) {
   return out;
 }
 
-// Force scale of the stopping rule (solver_nlgs.cpp): Σ|R| over the contacts, or the cohesive
+// Force scale of the stopping rule (solver_kernel.hpp): Σ|R| over the contacts, or the cohesive
 // scale Σ F_c Δt of the necks where the contact forces are weaker than the necks. Per contact:
 // F_typ = max(mean |R_n|, F_c). Here F_c = 1 dominates (mean |R_n| ≈ 0.1, m g ≈ 0.03).
 double typical_force(const World& w) {

@@ -1,4 +1,4 @@
-// The graph-coloured Gauss–Seidel solver (src/solver_colored.hpp): the same contact problem as
+// The strips Gauss–Seidel solver (src/solver_strips.hpp): the same contact problem as
 // the sequential solver, solved to the same tolerance, with results that do not depend on the
 // number of threads. No test here depends on timing.
 #include <gtest/gtest.h>
@@ -67,10 +67,10 @@ TEST(ParallelSolver, BitIdenticalForAGivenThreadCountAndAcrossThreadCounts) {
   constexpr int kSteps = 30;
   constexpr int kCount = 40;
   constexpr int kStripRows = 6;
-  Compaction one = make_compaction(SolverMethod::colored, 1, kCount, kStripRows);
-  Compaction two_a = make_compaction(SolverMethod::colored, 2, kCount, kStripRows);
-  Compaction two_b = make_compaction(SolverMethod::colored, 2, kCount, kStripRows);
-  Compaction three = make_compaction(SolverMethod::colored, 3, kCount, kStripRows);
+  Compaction one = make_compaction(SolverMethod::strips, 1, kCount, kStripRows);
+  Compaction two_a = make_compaction(SolverMethod::strips, 2, kCount, kStripRows);
+  Compaction two_b = make_compaction(SolverMethod::strips, 2, kCount, kStripRows);
+  Compaction three = make_compaction(SolverMethod::strips, 3, kCount, kStripRows);
   const double y0 = one.world->position(one.box.piston).y;
   for (int k = 0; k < kSteps; ++k) {
     const StepStats s1 = one.world->step();
@@ -97,7 +97,7 @@ TEST(ParallelSolver, BitIdenticalForAGivenThreadCountAndAcrossThreadCounts) {
 TEST(ParallelSolver, ColumnOfDisksCarriesTheWeightAboveEachContact) {
   constexpr int kDisks = 12;
   constexpr double kG = 9.81;
-  for (const SolverMethod method : {SolverMethod::gauss_seidel, SolverMethod::colored}) {
+  for (const SolverMethod method : {SolverMethod::sequential, SolverMethod::strips}) {
     WorldSettings ws;
     ws.time_step = 1e-2;
     ws.gravity = {0.0, -kG};
@@ -135,8 +135,8 @@ TEST(ParallelSolver, ColumnOfDisksCarriesTheWeightAboveEachContact) {
 TEST(ParallelSolver, SameCompactionAsTheSequentialSolver) {
   constexpr int kSteps = 250;
   // One thread: the test above shows that the thread count does not change the bits.
-  Compaction seq = make_compaction(SolverMethod::gauss_seidel, 1, 80);
-  Compaction par = make_compaction(SolverMethod::colored, 1, 80);
+  Compaction seq = make_compaction(SolverMethod::sequential, 1, 80);
+  Compaction par = make_compaction(SolverMethod::strips, 1, 80);
   const double y0 = seq.world->position(seq.box.piston).y;
   ASSERT_EQ(y0, par.world->position(par.box.piston).y);
   for (int k = 0; k < kSteps; ++k) {
@@ -158,9 +158,9 @@ TEST(ParallelSolver, SameCompactionAsTheSequentialSolver) {
 // and no gap below −1e-3 r.
 TEST(ParallelSolver, SameCompactionWhateverTheStrips) {
   constexpr int kSteps = 250;
-  Compaction one_strip = make_compaction(SolverMethod::colored, 2, 80, 1 << 20);
-  Compaction medium = make_compaction(SolverMethod::colored, 2, 80, 24);
-  Compaction small = make_compaction(SolverMethod::colored, 2, 80, 6);
+  Compaction one_strip = make_compaction(SolverMethod::strips, 2, 80, 1 << 20);
+  Compaction medium = make_compaction(SolverMethod::strips, 2, 80, 24);
+  Compaction small = make_compaction(SolverMethod::strips, 2, 80, 6);
   const double y0 = one_strip.world->position(one_strip.box.piston).y;
   for (int k = 0; k < kSteps; ++k) {
     one_strip.world->step();

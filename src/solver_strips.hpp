@@ -10,25 +10,27 @@
 // threads, each strip done by one thread in order, so every sweep is a sequential Gauss–Seidel
 // sweep in some permutation of the contacts: each contact update is the exact local solution of
 // contact_law.hpp, the fixed points (the solutions of the contact problem) are those of
-// solver_nlgs.cpp, and so is the stopping rule (M11) of docs/physics.md, with one refinement
+// solver_sequential.cpp, and so is the stopping rule (M11) of docs/physics.md, with one refinement
 // documented in docs/performance.md: a change of state counts against convergence only where it
 // moves an impulse by more than the per-contact share of the tolerance, ε Σ|P|/M; round-off
 // flips at a friction bound alone never stop convergence.
 //
 // Randomness (SweepOrder): the order of the three phases and the direction of the strips
 // (forward or backward) are drawn from the seeded generator every sweep (random_each_sweep) or
-// once per step (random_each_step); fixed: even, odd, hubs, forward.
+// once per step (random_each_step); fixed: even, odd, hubs, forward; symmetric_y: even, odd, hubs
+// forward, then hubs, odd, even backward, alternately (the strips are breadth-first levels of the
+// contact graph, not heights: this is a symmetric sweep, not the load-following one).
 //
 // Determinism: the strips depend on the contacts and SolverSettings::strip_rows only, and the
 // sums of the stopping rule are added in fixed blocks of rows in layout order, so the whole
 // solve, the number of sweeps included, is the same for every thread count.
 #pragma once
 
-#include "solver_nlgs.hpp"
+#include "solver.hpp"
 
 namespace compacta {
 
-// Gauss–Seidel in strips on SolverSettings::threads threads (solver_team.hpp).
-SolveStats solve_colored(SolverContext& ctx);
+// Gauss–Seidel in strips on SolverSettings::threads threads (thread_team.hpp).
+SolveStats solve_strips(SolverContext& ctx);
 
 }  // namespace compacta

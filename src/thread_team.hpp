@@ -1,4 +1,4 @@
-// The threads of the parallel solver (solver_colored.cpp): a team of workers kept by the thread
+// The threads of the parallel solver (solver_strips.cpp): a team of workers kept by the thread
 // that steps a World, and the barrier between the phases of a sweep.
 //
 // Why not OpenMP: the barriers come every few tens of microseconds (up to four per sweep), and on a

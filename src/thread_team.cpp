@@ -1,4 +1,4 @@
-#include "solver_team.hpp"
+#include "thread_team.hpp"
 
 namespace compacta {
 

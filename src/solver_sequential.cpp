@@ -1,0 +1,127 @@
+#include "solver_sequential.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <vector>
+
+#include "solver_sweep.hpp"
+
+namespace compacta {
+
+namespace {
+
+// The height of a row for the load-following order: its bodies' mean y, or the disk's alone
+// when the other body is a wall or the piston (radius 0 in BodyMass).
+double row_height(const ContactRow& r, std::span<const BodyPose> pose,
+                  std::span<const BodyMass> mass) {
+  const bool wi = mass[r.i].radius == 0.0, wj = mass[r.j].radius == 0.0;
+  if (wi && !wj) return pose[r.j].x.y;
+  if (wj && !wi) return pose[r.i].x.y;
+  return 0.5 * (pose[r.i].x.y + pose[r.j].x.y);
+}
+
+class SequentialSweep final : public Sweep {
+ public:
+  explicit SequentialSweep(SolverContext& ctx) : ctx_(ctx) {
+    const auto m = static_cast<std::uint32_t>(ctx.rows.size());
+    source_.resize(m);
+    std::iota(source_.begin(), source_.end(), 0u);
+    const SolverSettings& s = ctx.settings;
+    if (s.order == SweepOrder::symmetric_y) {
+      // Sorted by jittered height, highest first: a forward sweep runs from the piston down.
+      key_.resize(m);
+      double mean_radius = 0.0, count = 0.0;
+      for (const ContactRow& r : ctx.rows) {
+        for (const std::uint32_t b : {r.i, r.j}) {
+          if (ctx.mass[b].radius > 0.0) {
+            mean_radius += ctx.mass[b].radius;
+            count += 1.0;
+          }
+        }
+      }
+      const double jitter = count > 0.0 ? mean_radius / count : 0.0;
+      for (std::uint32_t k = 0; k < m; ++k) {
+        key_[k] = row_height(ctx.rows[k], ctx.pose, ctx.mass) + jitter * (ctx.rng.uniform() - 0.5);
+      }
+      std::stable_sort(source_.begin(), source_.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return key_[a] > key_[b]; });
+    }
+    rows_.resize(m);
+    states_.resize(m);
+    for (std::uint32_t p = 0; p < m; ++p) {
+      rows_[p] = pack_row(ctx.rows[source_[p]]);
+      states_[p] = ctx.rows[source_[p]].state;
+    }
+    order_.resize(m);
+    std::iota(order_.begin(), order_.end(), 0u);
+    if (s.order == SweepOrder::random_each_step) ctx.rng.shuffle(std::span(order_));
+  }
+
+  SweepSums sweep(bool sums, double negligible) override {
+    const SolverSettings& s = ctx_.settings;
+    BodyVelocity* vel = ctx_.velocity.data();
+    const BodyMass* mass = ctx_.mass.data();
+    SweepSums out;
+    const auto m = static_cast<std::uint32_t>(rows_.size());
+    const auto visit = [&](std::uint32_t p) {
+      if (sums) {
+        update_row<true, true>(rows_[p], states_[p], vel, mass, negligible, out);
+      } else {
+        update_row<true, false>(rows_[p], states_[p], vel, mass, negligible, out);
+      }
+    };
+    switch (s.order) {
+      case SweepOrder::symmetric_y:
+        // Down on odd sweeps (the first), up on even ones; the sums in row order either way.
+        if (forward_) {
+          for (std::uint32_t p = 0; p < m; ++p) visit(p);
+        } else {
+          for (std::uint32_t p = m; p-- > 0;) visit(p);
+        }
+        forward_ = !forward_;
+        break;
+      case SweepOrder::random_each_sweep:
+        ctx_.rng.shuffle(std::span(order_));
+        [[fallthrough]];
+      case SweepOrder::random_each_step:
+      case SweepOrder::fixed:
+        for (const std::uint32_t p : order_) visit(p);
+        break;
+    }
+    return out;
+  }
+
+  std::span<SolverRow> rows() override { return rows_; }
+  std::span<std::uint8_t> states() override { return states_; }
+
+  void scatter() {
+    for (std::size_t p = 0; p < rows_.size(); ++p) {
+      ContactRow& r = ctx_.rows[source_[p]];
+      r.pn = rows_[p].pn;
+      r.pt = rows_[p].pt;
+      r.pr = rows_[p].pr;
+      r.state = states_[p];
+    }
+  }
+
+ private:
+  SolverContext& ctx_;
+  std::vector<std::uint32_t> source_;  // index in ctx.rows of each packed row
+  std::vector<double> key_;
+  std::vector<SolverRow> rows_;
+  std::vector<std::uint8_t> states_;
+  std::vector<std::uint32_t> order_;  // visiting order of the packed rows (random and fixed)
+  bool forward_ = true;
+};
+
+}  // namespace
+
+SolveStats solve_sequential(SolverContext& ctx) {
+  if (ctx.rows.empty()) return {};
+  SequentialSweep sweep(ctx);
+  const SolveStats stats = iterate(sweep, ctx);
+  sweep.scatter();
+  return stats;
+}
+
+}  // namespace compacta

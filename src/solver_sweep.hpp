@@ -1,0 +1,29 @@
+// The iteration of stage 5 over any sweep: the one loop with the one stopping rule (M11) and
+// the optional Anderson acceleration (solver_anderson.hpp). The orderings (the sequential sweep
+// of solver_sequential.cpp, the parallel strips of solver_strips.cpp) only say how one sweep
+// visits the packed rows.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "solver.hpp"
+#include "solver_kernel.hpp"
+
+namespace compacta {
+
+class Sweep {
+ public:
+  virtual ~Sweep() = default;
+  // One Gauss–Seidel sweep over rows(): every row updated once by update_row. With `sums` the
+  // returned sums are those of the stopping rule (added in an order fixed by the layout).
+  virtual SweepSums sweep(bool sums, double negligible) = 0;
+  // The packed rows and their states, in the sweep's layout.
+  virtual std::span<SolverRow> rows() = 0;
+  virtual std::span<std::uint8_t> states() = 0;
+};
+
+// Sweeps until the stopping rule holds or the cap (and accelerates them as the settings say).
+SolveStats iterate(Sweep& sweep, SolverContext& ctx);
+
+}  // namespace compacta

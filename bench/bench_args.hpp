@@ -55,6 +55,7 @@ class Args {
     if (!v) return fallback;
     if (!std::strcmp(v, "none")) return SolverAcceleration::none;
     if (!std::strcmp(v, "anderson")) return SolverAcceleration::anderson;
+    if (!std::strcmp(v, "tresca")) return SolverAcceleration::tresca;
     throw std::invalid_argument(std::string("unknown --acceleration ") + v);
   }
 

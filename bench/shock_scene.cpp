@@ -50,17 +50,16 @@ ShockScene make_shock_scene(const Scenario& s) {
 }
 
 bool RestDetector::at_rest(const ShockScene& scene) {
-  const auto& p = s_.protocol;
+  const World& w = *scene.world;
   const double n = static_cast<double>(scene.box.disks.size());
-  const double kinetic = kinetic_energy(*scene.world, scene.box).disks();
-  const double vp = scene.world->velocity(scene.box.piston).y;
-  const bool quiet =
-      kinetic / n < p.rest_energy * s_.particles.cohesion_force * s_.packing.radius &&
-      std::abs(vp) < p.rest_velocity;
-  quiet_steps_ = quiet ? quiet_steps_ + 1 : 0;
-  const auto rest_steps = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(p.rest_time / s_.time_step)));
-  return quiet_steps_ >= rest_steps;
+  // The load of a shock: the applied stress (no gravity in this scene).
+  const double load = s_.protocol.stress * s_.particles.cohesion_force / s_.packing.radius;
+  const RestSample x{.piston_y = w.position(scene.box.piston).y,
+                     .piston_vy = w.velocity(scene.box.piston).y,
+                     .kinetic = packing_kinetic_energy(w, scene.box) / n,
+                     .piston_stress = piston_contact_stress(w, scene.box),
+                     .converged = w.last_step().converged};
+  return rest_after_step(s_.protocol.rest_rule, rest_bounds(s_, load), x, state_);
 }
 
 }  // namespace compacta::bench

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "rest_rule.hpp"
 #include "scenario.hpp"
 #include "scenes.hpp"
 #include "world.hpp"
@@ -39,8 +40,7 @@ struct ShockScene {
 };
 ShockScene make_shock_scene(const Scenario& s);
 
-// The runner's rest rule (run/runner.cpp, ProtocolSpec): kinetic energy per particle below
-// rest_energy F_c r and |v_piston| below rest_velocity, for rest_time.
+// The runner's rest rule (run/rest_rule.hpp), the scenario's protocol.rest_* settings.
 class RestDetector {
  public:
   explicit RestDetector(const Scenario& s) : s_(s) {}
@@ -49,7 +49,7 @@ class RestDetector {
 
  private:
   const Scenario& s_;
-  std::uint64_t quiet_steps_ = 0;
+  RestState state_;
 };
 
 }  // namespace compacta::bench

@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
       {"symmetric_y+anderson20", SweepOrder::symmetric_y, SolverAcceleration::anderson, 20},
       {"random_each_sweep+anderson20", SweepOrder::random_each_sweep, SolverAcceleration::anderson,
        20},
+      {"symmetric_y+tresca5", SweepOrder::symmetric_y, SolverAcceleration::tresca, 5},
+      {"random_each_sweep+tresca5", SweepOrder::random_each_sweep, SolverAcceleration::tresca, 5},
       {"strips", SweepOrder::random_each_sweep, SolverAcceleration::none, 0, SolverMethod::strips},
   };
   for (const Variant& v : variants) {

@@ -1,5 +1,7 @@
 #include "runner.hpp"
 
+#include "rest_rule.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,9 +35,9 @@ struct RunState {
   std::uint64_t step = 0;
   std::int32_t level = 0;  // quasi-static level
   std::uint64_t level_start_step = 0;
-  std::uint64_t quiet_steps = 0;  // consecutive steps at rest
-  double applied_stress = 0.0;    // σ on the piston now [force/length]
-  double piston_work = 0.0;       // work of the piston on the particles
+  RestState rest;               // the rest rule's memory (rest_rule.hpp)
+  double applied_stress = 0.0;  // σ on the piston now [force/length]
+  double piston_work = 0.0;     // work of the piston on the particles
   double gravity_work = 0.0;
   double initial_kinetic = 0.0;
   double initial_nu = 0.0;
@@ -302,26 +304,16 @@ bool Run::step_protocol() {
   const double n = static_cast<double>(box_.disks.size());
   const double piston_vy = world_->velocity(box_.piston).y;
   const double nu = solid_fraction(*world_, box_);
-  // At rest (docs/formats.md, protocol.rest_*): the packing does not move, the solver met its
-  // tolerance (forces of a capped step are not a solution) and the piston is held by the
-  // particles with the applied stress. A kinetic criterion alone accepts a still packing whose
-  // forces are far from balance. The cheap tests come first: the contact scans of the energy
-  // and the balance run only while the piston is still.
-  const bool still = std::abs(piston_vy) < p.rest_velocity &&
-                     (world_->last_step().converged || !p.rest_converged) &&
-                     packing_kinetic_energy(*world_, box_) / n <
-                         p.rest_energy * s_.particles.cohesion_force * s_.packing.radius;
-  const double load = piston_load();
-  // Relative to the larger of the load and the cohesive stress F_c/r: the solver's tolerance is
-  // relative to the total impulse, which below σ̃ ~ 1 the necks' forces dominate (measured at
-  // ε = 1e-4: piston-stress jitter ±0.008 F_c/r at σ̃ = 0.03, ±0.03 at σ̃ = 1).
-  const double stress_floor = s_.particles.cohesion_force / s_.packing.radius;
-  const bool quiet = still && (p.kind == ProtocolKind::strain ||
-                               std::abs(piston_contact_stress(*world_, box_) - load) <=
-                                   p.rest_stress_tolerance * std::max(load, stress_floor));
-  st_.quiet_steps = quiet ? st_.quiet_steps + 1 : 0;
-  const std::uint64_t rest_steps = std::max<std::uint64_t>(1, steps_for(p.rest_time, s_.time_step));
-  const bool at_rest = st_.quiet_steps >= rest_steps;
+  // At rest (docs/formats.md, protocol.rest_*, rest_rule.hpp): the packing does not move and
+  // the piston is held by the particles with the applied stress. A kinetic criterion alone
+  // accepts a still packing whose forces are far from balance.
+  const RestSample sample{.piston_y = world_->position(box_.piston).y,
+                          .piston_vy = piston_vy,
+                          .kinetic = packing_kinetic_energy(*world_, box_) / n,
+                          .piston_stress = piston_contact_stress(*world_, box_),
+                          .converged = world_->last_step().converged};
+  const bool at_rest =
+      rest_after_step(p.rest_rule, rest_bounds(s_, piston_load()), sample, st_.rest);
   const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
   const bool out_of_time = level_time >= p.max_time;
   switch (p.kind) {
@@ -354,7 +346,7 @@ bool Run::step_protocol() {
           return false;
         }
         st_.level_start_step = st_.step;
-        st_.quiet_steps = 0;
+        st_.rest = {};
         st_.applied_stress = stress_of(s_, level_stress_tilde(s_, st_.level));
         world_->set_piston_force(box_.piston, st_.applied_stress * world_->settings().period_x);
         return true;

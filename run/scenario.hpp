@@ -13,6 +13,16 @@ namespace compacta {
 
 enum class PackingKind : std::uint8_t { ballistic, fractal, file };
 enum class ProtocolKind : std::uint8_t { shock, strain, vmin, quasistatic };
+// How a run decides that it is at rest (docs/formats.md, "When a run ends").
+enum class RestRule : std::uint8_t {
+  // Window means over rest_time, blind to the solver's jitter: the mean piston speed (net
+  // displacement over the window / rest_time), the mean kinetic energy per particle and the
+  // mean stress of the particles on the piston against the load. Windows follow each other.
+  settled,
+  // Every step of rest_time: converged (unless rest_converged is false), |piston velocity|,
+  // kinetic energy and stress balance each below their bounds (the rule before 2026-12-16).
+  strict,
+};
 
 struct PackingSpec {
   PackingKind kind = PackingKind::ballistic;
@@ -58,7 +68,8 @@ struct ProtocolSpec {
   double rest_velocity = 1e-4;          // [length/time]
   double rest_stress_tolerance = 5e-2;  // [1] (forces converge to ~10²–10³ ε, docs/formats.md)
   double rest_time = 1.0;               // [time]
-  bool rest_converged = true;           // require converged steps (off: V_min studies only)
+  bool rest_converged = true;           // strict: require converged steps (off: V_min studies)
+  RestRule rest_rule = RestRule::settled;
 };
 
 struct OutputSpec {

@@ -240,6 +240,11 @@ std::vector<ScenarioKey> make_keys() {
       "protocol.rest_stress_tolerance", "1",
       "at rest: |piston stress - load| / max(load, F_c/r) below (shock, vmin, quasi-static)",
       [](Scenario& s) -> double& { return s.protocol.rest_stress_tolerance; }, 0.0, kInf, true));
+  k.push_back(choice<RestRule>(
+      "protocol.rest_rule",
+      "at rest by window means over rest_time (settled) or every step of it (strict)",
+      [](Scenario& s) -> RestRule& { return s.protocol.rest_rule; },
+      {{"settled", RestRule::settled}, {"strict", RestRule::strict}}));
   k.push_back(boolean("protocol.rest_converged",
                       "at rest: every step of the window met the solver tolerance",
                       [](Scenario& s) -> bool& { return s.protocol.rest_converged; }));

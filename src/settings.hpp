@@ -52,6 +52,10 @@ enum class SolverMethod : std::uint8_t {
 enum class SolverAcceleration : std::uint8_t {
   none,
   anderson,  // Anderson mixing of the last `anderson_depth` sweeps, safeguarded and restarted
+  // Fixed point on the friction thresholds: thresholds from the current normal impulses held
+  // fixed while the box-constrained (Tresca) problem is solved by Anderson-accelerated sweeps,
+  // then updated; the step ends on plain sweeps under the live thresholds.
+  tresca,
 };
 
 struct SolverSettings {
@@ -64,6 +68,7 @@ struct SolverSettings {
   SolverMethod method = SolverMethod::sequential;
   SolverAcceleration acceleration = SolverAcceleration::none;
   int anderson_depth = 5;  // sweeps mixed by Anderson acceleration [1]
+  int tresca_sweeps = 50;  // tresca: cap on the sweeps of one frozen-threshold problem [1]
   // Compute the contact-law residual at the end of every solve (SolveStats::law_residual_*):
   // one extra pass over the rows.
   bool law_residual = true;

@@ -88,10 +88,17 @@ struct LocalSolution {
   std::uint8_t state = kOpen;
 };
 
+// Friction bounds held fixed (the Tresca problem of the threshold fixed point,
+// SolverAcceleration::tresca): |P_t| ≤ t, |P_r| ≤ r while the contact is closed.
+struct FrozenBounds {
+  double t = 0.0, r = 0.0;
+};
+
 [[gnu::always_inline]] inline LocalSolution local_solution(const SolverRow& c,
                                                            const BodyVelocity& bi,
                                                            const BodyVelocity& bj, double ri,
-                                                           double rj) {
+                                                           double rj,
+                                                           const FrozenBounds* frozen = nullptr) {
   const Vec2 n = c.n;
   const Vec2 t = perp(n);
   const Vec2 dv = bj.v - bi.v;
@@ -108,7 +115,9 @@ struct LocalSolution {
     const double ur = bj.w - bi.w;
     const double free_t = ut - (c.w_tt * c.pt + c.w_tr * c.pr);
     const double free_r = ur - (c.w_tr * c.pt + c.w_rr * c.pr);
-    const TangentialSolution tr = tangential(c, free_t, free_r, c.mu * phat, c.roll_arm * phat);
+    const double bt = frozen ? frozen->t : c.mu * phat;
+    const double br = frozen ? frozen->r : c.roll_arm * phat;
+    const TangentialSolution tr = tangential(c, free_t, free_r, bt, br);
     s.pt = tr.t;
     s.pr = tr.r;
     if (s.state & kClosed) s.state = static_cast<std::uint8_t>(s.state | tr.state);
@@ -140,7 +149,8 @@ template <bool WriteI>
 template <bool WriteI, bool Sums>
 [[gnu::always_inline]] inline void update_row(SolverRow& c, std::uint8_t& state_io,
                                               BodyVelocity* vel, const BodyMass* mass,
-                                              double negligible, SweepSums& sums) {
+                                              double negligible, SweepSums& sums,
+                                              const FrozenBounds* frozen = nullptr) {
   BodyVelocity& bi = vel[c.i];
   BodyVelocity& bj = vel[c.j];
   const BodyMass& mi = mass[c.i];
@@ -155,7 +165,7 @@ template <bool WriteI, bool Sums>
     state_io = kOpen;
     return;
   }
-  const LocalSolution s = local_solution(c, bi, bj, mi.radius, mj.radius);
+  const LocalSolution s = local_solution(c, bi, bj, mi.radius, mj.radius, frozen);
   const double dn = s.pn - c.pn;
   const double dt = s.pt - c.pt;
   const double dr = s.pr - c.pr;

@@ -64,10 +64,11 @@ class SequentialSweep final : public Sweep {
     SweepSums out;
     const auto m = static_cast<std::uint32_t>(rows_.size());
     const auto visit = [&](std::uint32_t p) {
+      const FrozenBounds* f = frozen.empty() ? nullptr : &frozen[p];
       if (sums) {
-        update_row<true, true>(rows_[p], states_[p], vel, mass, negligible, out);
+        update_row<true, true>(rows_[p], states_[p], vel, mass, negligible, out, f);
       } else {
-        update_row<true, false>(rows_[p], states_[p], vel, mass, negligible, out);
+        update_row<true, false>(rows_[p], states_[p], vel, mass, negligible, out, f);
       }
     };
     switch (s.order) {

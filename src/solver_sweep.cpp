@@ -1,14 +1,26 @@
 #include "solver_sweep.hpp"
 
+#include <vector>
+
 #include "solver_anderson.hpp"
 
 namespace compacta {
+
+namespace {
+std::vector<FrozenBounds>& tresca_bounds() {
+  thread_local std::vector<FrozenBounds> b;
+  return b;
+}
+}  // namespace
 
 SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
   SolveStats stats;
   stats.converged = false;
-  const bool accelerate = s.acceleration == SolverAcceleration::anderson;
+  const bool accelerate = s.acceleration != SolverAcceleration::none;
+  const bool tresca = s.acceleration == SolverAcceleration::tresca;
+  std::vector<FrozenBounds>& bounds = tresca_bounds();
+  int inner = 0;  // sweeps since the thresholds were frozen
   thread_local Anderson anderson;
   if (accelerate) anderson.begin(sweep.rows().size(), ctx.velocity.size(), s.anderson_depth);
   const double rows = static_cast<double>(sweep.rows().size());
@@ -17,19 +29,42 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
     // The sums of sweep k serve the test after it (k ≥ min_sweeps), ε Σ|P|/M in sweep k + 1 and
     // the accelerator.
     const bool sums_needed = accelerate || stats.sweeps + 2 >= s.min_sweeps;
+    if (tresca && inner == 0) {
+      // Freeze the thresholds at the current normal impulses.
+      const auto packed = sweep.rows();
+      bounds.resize(packed.size());
+      for (std::size_t k = 0; k < packed.size(); ++k) {
+        const double phat = std::max(0.0, packed[k].pn + packed[k].cohesion_impulse);
+        bounds[k] = {packed[k].mu * phat, packed[k].roll_arm * phat};
+      }
+      sweep.frozen = bounds;
+    }
     const SweepSums sums = sweep.sweep(sums_needed, negligible);
     ++stats.sweeps;
     if (!sums_needed) continue;
     const double scale = sums.scale();
     stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
     negligible = s.tolerance * scale / rows;
+    if (tresca && !sweep.frozen.empty()) {
+      // Inner (Tresca) sweeps until their change is below ε or the inner cap; then one sweep
+      // under the live thresholds decides.
+      ++inner;
+      if (sums.change <= s.tolerance * scale || inner >= s.tresca_sweeps) {
+        sweep.frozen = {};
+        anderson.begin(sweep.rows().size(), ctx.velocity.size(), s.anderson_depth);
+      } else if (anderson.accept(sweep.rows(), ctx.velocity, sums.change)) {
+        stats.accelerated += anderson.mix(sweep.rows(), ctx.velocity, ctx.mass) ? 1 : 0;
+      }
+      continue;
+    }
+    inner = 0;
     if (sweep_converged(sums, stats.sweeps, s, [&] {
           return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
         })) {
       stats.converged = true;
       break;
     }
-    if (accelerate && stats.sweeps < s.max_sweeps) {
+    if (!tresca && accelerate && stats.sweeps < s.max_sweeps) {
       if (anderson.accept(sweep.rows(), ctx.velocity, sums.change)) {
         stats.accelerated += anderson.mix(sweep.rows(), ctx.velocity, ctx.mass) ? 1 : 0;
       }

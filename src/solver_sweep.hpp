@@ -21,6 +21,9 @@ class Sweep {
   // The packed rows and their states, in the sweep's layout.
   virtual std::span<SolverRow> rows() = 0;
   virtual std::span<std::uint8_t> states() = 0;
+  // Friction bounds per packed row held fixed in the sweeps that follow (the Tresca problem);
+  // empty: the live bounds μ P̂_n, μ_r r̄ P̂_n.
+  std::span<const FrozenBounds> frozen;
 };
 
 // Sweeps until the stopping rule holds or the cap (and accelerates them as the settings say).

@@ -11,11 +11,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "checkpoint.hpp"
 #include "measure.hpp"
 #include "observables.hpp"
 #include "output_files.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "run_state.hpp"
 #include "scenario_io.hpp"
 #include "version.hpp"
 
@@ -24,29 +26,6 @@ namespace compacta {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint64_t kCheckpointMagic = 0x314b43504d4f43ull;  // "COMPCK1"
-
-// Everything of the run besides the World that later steps and outputs depend on. Trivially
-// copyable: it is written into the checkpoint as it is.
-struct RunState {
-  std::uint64_t step = 0;
-  std::int32_t level = 0;  // quasi-static level
-  std::uint64_t level_start_step = 0;
-  std::uint64_t quiet_steps = 0;  // consecutive steps at rest
-  double applied_stress = 0.0;    // σ on the piston now [force/length]
-  double piston_work = 0.0;       // work of the piston on the particles
-  double gravity_work = 0.0;
-  double initial_kinetic = 0.0;
-  double initial_nu = 0.0;
-  double initial_z = 0.0;
-  std::uint32_t floor = 0, piston = 0;  // body indices
-  double period_x = 0.0;                // L_x of the packing [length]
-  std::int32_t vtk_frames = 0;
-  std::uint64_t series_bytes = 0, profiles_bytes = 0, levels_bytes = 0;
-  std::int32_t finished = 0;  // 1 at rest / target reached, 2 time limit
-  double wall_seconds = 0.0;
-};
 
 WorldSettings world_settings(const Scenario& s, double period_x) {
   WorldSettings ws;
@@ -192,7 +171,15 @@ int Run::resume() {
     return kRunBadInput;
   }
   s_ = read_scenario(scenario.string());
-  read_checkpoint();
+  try {
+    read_checkpoint();
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr,
+                 "%s: cannot resume: %s\n(the folder is left as it is; start the run again "
+                 "in a new folder)\n",
+                 dir_.c_str(), e.what());
+    return kRunBadInput;
+  }
   if (st_.finished) {
     std::fprintf(stderr, "%s: this run has already finished\n", dir_.c_str());
     return kRunOk;
@@ -419,34 +406,47 @@ void Run::write_checkpoint() {
   st_.wall_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   started_ = std::chrono::steady_clock::now();
-  std::ostringstream out(std::ios::binary);
-  out.write(reinterpret_cast<const char*>(&kCheckpointMagic), sizeof kCheckpointMagic);
-  out.write(reinterpret_cast<const char*>(&st_), sizeof st_);
-  out.write(reinterpret_cast<const char*>(&nu_max_), sizeof nu_max_);
-  const std::uint64_t frames = vtk_times_.size();
-  out.write(reinterpret_cast<const char*>(&frames), sizeof frames);
-  out.write(reinterpret_cast<const char*>(vtk_times_.data()),
-            static_cast<std::streamsize>(frames * sizeof(double)));
-  world_->write_state(out);
-  write_text_atomically(dir_ / "checkpoint.bin", out.str());
+  Checkpoint c;
+  c.scenario_hash = fnv1a(write_scenario(s_));
+  c.run = st_;
+  c.nu_max = nu_max_;
+  c.vtk_times = vtk_times_;
+  std::ostringstream world(std::ios::binary);
+  world_->write_state(world);
+  c.world_state = world.str();
+  write_text_atomically(dir_ / "checkpoint.bin", encode_checkpoint(c));
 }
 
 void Run::read_checkpoint() {
-  std::ifstream in(dir_ / "checkpoint.bin", std::ios::binary);
-  std::uint64_t magic = 0;
-  in.read(reinterpret_cast<char*>(&magic), sizeof magic);
-  if (!in || magic != kCheckpointMagic) throw std::runtime_error("checkpoint.bin is not valid");
-  in.read(reinterpret_cast<char*>(&st_), sizeof st_);
-  in.read(reinterpret_cast<char*>(&nu_max_), sizeof nu_max_);
-  std::uint64_t frames = 0;
-  in.read(reinterpret_cast<char*>(&frames), sizeof frames);
-  if (!in || frames > (1u << 30)) throw std::runtime_error("checkpoint.bin is truncated");
-  vtk_times_.resize(frames);
-  in.read(reinterpret_cast<char*>(vtk_times_.data()),
-          static_cast<std::streamsize>(frames * sizeof(double)));
+  const fs::path path = dir_ / "checkpoint.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(path.string() + ": cannot open");
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const Checkpoint c = decode_checkpoint(bytes);
+  if (c.scenario_hash != fnv1a(write_scenario(s_))) {
+    throw CheckpointError(
+        "scenario.toml is not the scenario this checkpoint was written with (edited or "
+        "corrupt)");
+  }
   // A World with the scenario's settings, then its complete state from the checkpoint.
-  world_ = std::make_unique<World>(world_settings(s_, st_.period_x));
-  world_->read_state(in);
+  auto world = std::make_unique<World>(world_settings(s_, c.run.period_x));
+  restore_world(c, *world);
+  // The CSV files are cut back to the recorded sizes: they must be at least that long.
+  const std::pair<const char*, std::uint64_t> files[] = {{"series.csv", c.run.series_bytes},
+                                                         {"profiles.csv", c.run.profiles_bytes},
+                                                         {"levels.csv", c.run.levels_bytes}};
+  for (const auto& [name, bytes_recorded] : files) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir_ / name, ec);
+    if (ec || size < bytes_recorded) {
+      throw CheckpointError(std::string(name) + " is missing or shorter than the checkpoint " +
+                            "records (" + std::to_string(bytes_recorded) + " bytes)");
+    }
+  }
+  st_ = c.run;
+  nu_max_ = c.nu_max;
+  vtk_times_ = c.vtk_times;
+  world_ = std::move(world);
   box_.floor = {st_.floor};
   box_.piston = {st_.piston};
   box_.disks.clear();

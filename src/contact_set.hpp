@@ -102,7 +102,9 @@ class ContactSet {
   std::size_t size() const { return rows_.size(); }
 
   void write_state(std::ostream& out) const;
-  void read_state(std::istream& in);
+  // Refuses (std::runtime_error) rows whose indices, order, flags or numbers are not valid for
+  // these bodies (state_io.cpp).
+  void read_state(std::istream& in, const Bodies& bodies);
 
  private:
   std::vector<ContactRow> rows_;

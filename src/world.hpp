@@ -95,7 +95,8 @@ class World {
   const StepStats& last_step() const { return last_; }
 
   // Complete state for checkpoints (state_io.cpp): a World made with the same settings that
-  // reads it continues bit-identically.
+  // reads it continues bit-identically. read_state validates every count, index, flag and
+  // number before it replaces anything, and throws std::runtime_error on a corrupt snapshot.
   void write_state(std::ostream& out) const;
   void read_state(std::istream& in);
 

@@ -17,6 +17,7 @@
 #include "output_files.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "run_folder.hpp"
 #include "run_state.hpp"
 #include "scenario_io.hpp"
 #include "version.hpp"
@@ -69,7 +70,9 @@ class Run {
   int resume();
 
  private:
+  int begin();  // from the resolved scenario: packing, first outputs, first checkpoint, loop
   int loop();
+  const char* finished_status() const { return st_.finished == 1 ? "finished" : "time_limit"; }
   void begin_protocol();
   bool step_protocol();  // false when the run is over
   // The stress the particles must carry at rest [force/length]: the applied stress plus the
@@ -106,6 +109,7 @@ class Run {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_log_ = started_;
   std::uint64_t steps_this_session_ = 0;
+  FolderLock lock_;
 };
 
 void Run::begin_protocol() {
@@ -129,15 +133,34 @@ void Run::begin_protocol() {
 }
 
 int Run::start_fresh() {
-  if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+  if (fs::exists(dir_) && !fs::is_directory(dir_)) {
+    std::fprintf(stderr, "%s: --out names a file, not a folder\n", dir_.c_str());
+    return kRunBadInput;
+  }
+  fs::create_directories(dir_);
+  std::string why;
+  if (!lock_.acquire(dir_, why)) {
+    std::fprintf(stderr, "%s: %s\n", dir_.c_str(), why.c_str());
+    return kRunBadInput;
+  }
+  if (!holds_no_run(dir_)) {
     std::fprintf(stderr,
                  "%s: output folder exists and is not empty; choose another --out or continue "
                  "it with --resume\n",
                  dir_.c_str());
     return kRunBadInput;
   }
-  fs::create_directories(dir_);
+  if (s_.packing.kind == PackingKind::file) {
+    // The resolved scenario names the packing by its absolute path, so that it reads back
+    // from the run folder (--resume) as from anywhere else.
+    s_.packing.file =
+        fs::absolute(fs::path(s_.source_dir) / s_.packing.file).lexically_normal().string();
+  }
   write_text_atomically(dir_ / "scenario.toml", write_scenario(s_));
+  return begin();
+}
+
+int Run::begin() {
   const Packing packing = make_initial_packing(s_);
   world_ = std::make_unique<World>(world_settings(s_, packing.period_x));
   box_ = place_packing(*world_, s_, packing);
@@ -165,12 +188,37 @@ int Run::start_fresh() {
 }
 
 int Run::resume() {
+  if (!fs::is_directory(dir_)) {
+    std::fprintf(stderr, "%s: no such run folder\n", dir_.c_str());
+    return kRunBadInput;
+  }
+  std::string why;
+  if (!lock_.acquire(dir_, why)) {
+    std::fprintf(stderr, "%s: %s\n", dir_.c_str(), why.c_str());
+    return kRunBadInput;
+  }
   const fs::path scenario = dir_ / "scenario.toml";
-  if (!fs::exists(scenario) || !fs::exists(dir_ / "checkpoint.bin")) {
-    std::fprintf(stderr, "%s: no scenario.toml and checkpoint.bin to resume from\n", dir_.c_str());
+  if (!fs::exists(scenario)) {
+    if (holds_no_run(dir_)) {
+      std::fprintf(stderr,
+                   "%s: the run was stopped before it wrote scenario.toml, there is nothing to "
+                   "resume; start it again with `compacta run SCENARIO --out %s` (the folder "
+                   "counts as empty)\n",
+                   dir_.c_str(), dir_.c_str());
+    } else {
+      std::fprintf(stderr, "%s: no scenario.toml: not a compacta run folder\n", dir_.c_str());
+    }
     return kRunBadInput;
   }
   s_ = read_scenario(scenario.string());
+  if (!fs::exists(dir_ / "checkpoint.bin")) {
+    // Stopped before its first checkpoint (while the initial outputs were written): nothing
+    // of the run is lost, it starts again from its resolved scenario, to the same bits.
+    if (!o_.quiet) {
+      std::printf("%s: no checkpoint yet, starting again from scenario.toml\n", dir_.c_str());
+    }
+    return begin();
+  }
   try {
     read_checkpoint();
   } catch (const CheckpointError& e) {
@@ -181,6 +229,9 @@ int Run::resume() {
     return kRunBadInput;
   }
   if (st_.finished) {
+    // summary.json is written before the finished checkpoint; a folder without it (another
+    // version's order) gets it from the final state.
+    if (!fs::exists(dir_ / "summary.json")) write_summary(finished_status());
     std::fprintf(stderr, "%s: this run has already finished\n", dir_.c_str());
     return kRunOk;
   }
@@ -237,8 +288,10 @@ int Run::loop() {
   if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
   write_packing(dir_ / "final_packing.csv");
   log_progress(true);
+  // summary.json first: a checkpoint that says "finished" implies the summary exists (killed
+  // between the two, --resume runs the end again from the last periodic checkpoint).
+  write_summary(finished_status());
   write_checkpoint();  // the finished state, so --resume says it is done
-  write_summary(st_.finished == 1 ? "finished" : "time_limit");
   return kRunOk;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "checkpoint.hpp"
+#include "divergence.hpp"
 #include "measure.hpp"
 #include "observables.hpp"
 #include "output_files.hpp"
@@ -82,7 +83,6 @@ class Run {
            s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
   }
   void after_step(double piston_y_before);
-  bool diverged(std::string& why) const;
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
@@ -254,14 +254,21 @@ int Run::loop() {
     const double y_before = world_->position(box_.piston).y;
     if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
       const BodyId d = box_.disks.front();
-      world_->set_velocity(d, {std::nan(""), 0.0}, 0.0);  // test hook: a solver blow-up
+      world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
     }
-    world_->step();
-    ++st_.step;
-    ++steps_this_session_;
-    after_step(y_before);
     std::string why;
-    if (diverged(why)) {
+    try {
+      world_->step();
+      ++st_.step;
+      ++steps_this_session_;
+      after_step(y_before);
+      why = divergence(*world_, box_, s_, st_);
+    } catch (const std::runtime_error& e) {
+      // The engine refuses a state it cannot step (a periodic box narrower than what a body
+      // crosses in one step): a blow-up like any other.
+      why = std::string("the engine stopped: ") + e.what();
+    }
+    if (!why.empty()) {
       flush_outputs();
       std::fprintf(stderr,
                    "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
@@ -307,32 +314,6 @@ void Run::after_step(double y_before) {
       st_.gravity_work += world_->mass(d) * (-s_.gravity) * world_->velocity(d).y * dt;
     }
   }
-}
-
-bool Run::diverged(std::string& why) const {
-  const double y = world_->position(box_.piston).y;
-  if (!std::isfinite(y) || !std::isfinite(world_->velocity(box_.piston).y)) {
-    why = "the piston position is not finite";
-    return true;
-  }
-  if (!std::isfinite(world_->last_step().residual)) {
-    why = "the solver residual is not finite";
-    return true;
-  }
-  const double r = s_.packing.radius;
-  for (const BodyId d : box_.disks) {
-    const Vec2 x = world_->position(d);
-    const Vec2 v = world_->velocity(d);
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(v.x) || !std::isfinite(v.y)) {
-      why = "a particle position or velocity is not finite";
-      return true;
-    }
-    if (x.y < -r || x.y > y + r) {
-      why = "a particle left the box between floor and piston";
-      return true;
-    }
-  }
-  return false;
 }
 
 bool Run::step_protocol() {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "scenario.hpp"
@@ -16,9 +17,10 @@ struct RunOptions {
   bool quiet = false;     // no log lines at all (tests)
   // Tests: stop abruptly (as if killed) after this many steps, leaving the checkpoints. < 0: off.
   std::int64_t abort_after_steps = -1;
-  // Tests: poison one particle's velocity with NaN before this step, to exercise the divergence
-  // handling. < 0: off.
+  // Tests: set one particle's horizontal velocity to fault_velocity (NaN by default) before
+  // this step, to exercise the divergence handling. < 0: off.
   std::int64_t fault_at_step = -1;
+  double fault_velocity = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Exit status of a run.

@@ -12,6 +12,7 @@
 #include "runner.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
+#include "setup_check.hpp"
 #include "version.hpp"
 
 namespace {
@@ -80,7 +81,9 @@ int main(int argc, char** argv) {
       return run_study(study->remaining());
     }
     if (check->parsed()) {
-      const Scenario s = read_scenario(check_path);
+      // Everything `run` checks, packing files and the packing itself included.
+      const std::vector<ScenarioIssue> issues = check_setup(read_scenario(check_path));
+      if (!issues.empty()) throw ScenarioError(issues);
       std::printf("%s: valid\n", check_path.c_str());
       return 0;
     }

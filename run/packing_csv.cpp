@@ -41,7 +41,7 @@ class Reader {
   explicit Reader(const std::filesystem::path& path) : path_(path.string()) {}
 
   [[noreturn]] void fail(int line, const std::string& message) const {
-    throw std::runtime_error(path_ + ":" + std::to_string(line) + ": " + message);
+    throw PackingFileError(path_, line, message);
   }
 
   // A finite number filling the whole field.
@@ -76,10 +76,10 @@ void write_packing_csv(const Packing& p, const std::filesystem::path& path) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
-Packing read_packing_csv(const std::filesystem::path& path) {
+Packing read_packing_csv(const std::filesystem::path& path, std::vector<int>* lines) {
   const Reader reader(path);
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ":0: cannot open");
+  if (!in) throw PackingFileError(path.string(), 0, "cannot open");
 
   Packing p;
   bool have_period = false;
@@ -126,6 +126,7 @@ Packing read_packing_csv(const std::filesystem::path& path) {
     const double y = reader.parse(fields[1], line_no, "y");
     const double r = reader.parse(fields[2], line_no, "radius");
     if (!(r > 0.0)) reader.fail(line_no, "radius must be positive, found " + number(r));
+    if (lines) lines->push_back(line_no);
     p.centres.push_back({x, y});
     p.radii.push_back(r);
   }
@@ -134,6 +135,7 @@ Packing read_packing_csv(const std::filesystem::path& path) {
     reader.fail(line_no, have_period ? "missing header row 'x,y,radius'"
                                      : "missing '# period_x = <L_x>' line and header row");
   }
+  if (p.centres.empty()) reader.fail(line_no, "no disks: the file has no row after the header");
   return p;
 }
 

@@ -10,18 +10,39 @@
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "packings.hpp"
 
 namespace compacta {
 
+// A packing file that cannot be used: what() is "path:line: message".
+class PackingFileError : public std::runtime_error {
+ public:
+  PackingFileError(std::string path, int line, std::string message)
+      : std::runtime_error(path + ":" + std::to_string(line) + ": " + message),
+        path_(std::move(path)),
+        line_(line),
+        message_(std::move(message)) {}
+  const std::string& path() const { return path_; }
+  int line() const { return line_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string path_;
+  int line_;
+  std::string message_;
+};
+
 // Throws std::runtime_error("path: cannot write") if the file cannot be written.
 void write_packing_csv(const Packing& p, const std::filesystem::path& path);
 
-// Throws std::runtime_error("path:line: message") for a file that cannot be read, a missing or
-// repeated period_x, a wrong header, a row without exactly 3 numbers, a non-finite number or a
-// radius ≤ 0. Blank lines and other comments are skipped; x is used as given (the engine wraps
-// it into [0, L_x)).
-Packing read_packing_csv(const std::filesystem::path& path);
+// Throws PackingFileError("path:line: message") for a file that cannot be read, a missing or
+// repeated period_x, a wrong header, a row without exactly 3 numbers, a non-finite number, a
+// radius ≤ 0 or a file without disks. `lines`, if given, receives the line of each disk. Blank
+// lines and other comments are skipped; x is used as given (the engine wraps it into [0, L_x)).
+Packing read_packing_csv(const std::filesystem::path& path, std::vector<int>* lines = nullptr);
 
 }  // namespace compacta

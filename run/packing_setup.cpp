@@ -9,19 +9,39 @@
 
 namespace compacta {
 
+WorldSettings world_settings(const Scenario& s, double period_x) {
+  WorldSettings ws;
+  ws.time_step = s.time_step;
+  ws.gravity = {0.0, -s.gravity};
+  ws.periodic_x = true;
+  ws.period_x = period_x;
+  ws.particle_material = s.particles;
+  if (s.protocol.kind == ProtocolKind::vmin) {
+    // V_min (paper Sec. 2): cohesion and rolling friction off, Coulomb friction kept.
+    ws.particle_material.cohesion_force = 0.0;
+    ws.particle_material.rolling_friction = 0.0;
+  }
+  ws.alert_distance = s.solver_alert_distance * s.packing.radius;  // [r] → [length]
+  ws.solver = s.solver;
+  ws.solver.seed = s.seed;
+  return ws;
+}
+
+double ballistic_period_x(const Scenario& s) {
+  if (!(s.box.aspect_ratio > 0.0)) return s.box.period_x;
+  // N π r² = ν L_x L_y with L_y = AR · L_x.
+  const auto& p = s.packing;
+  return std::sqrt(p.count * std::numbers::pi * p.radius * p.radius /
+                   (kBallisticSolidFraction * s.box.aspect_ratio));
+}
+
 Packing make_initial_packing(const Scenario& s) {
   const auto& p = s.packing;
   switch (p.kind) {
     case PackingKind::ballistic: {
-      double period_x = s.box.period_x;
-      if (s.box.aspect_ratio > 0.0) {
-        // N π r² = ν L_x L_y with L_y = AR · L_x.
-        period_x = std::sqrt(p.count * std::numbers::pi * p.radius * p.radius /
-                             (kBallisticSolidFraction * s.box.aspect_ratio));
-      }
       return ballistic_deposit({.count = p.count,
                                 .radius = p.radius,
-                                .period_x = period_x,
+                                .period_x = ballistic_period_x(s),
                                 .capture_distance = p.capture_distance,
                                 .seed = s.seed});
     }

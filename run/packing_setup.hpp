@@ -13,6 +13,12 @@ namespace compacta {
 // the whole-deposit value measured for N ≈ 10³ (docs/packings.md).
 inline constexpr double kBallisticSolidFraction = 0.33;
 
+// The engine settings of the scenario for a box of width period_x.
+WorldSettings world_settings(const Scenario& s, double period_x);
+
+// L_x of a ballistic deposit: box.period_x, or from N and box.aspect_ratio when that is > 0.
+double ballistic_period_x(const Scenario& s);
+
 Packing make_initial_packing(const Scenario& s);
 
 // Adds the disks, the floor (y = 0) and the piston (resting on the highest disk, mass from the

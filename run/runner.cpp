@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "run_folder.hpp"
 #include "run_state.hpp"
 #include "scenario_io.hpp"
+#include "setup_check.hpp"
 #include "version.hpp"
 
 namespace compacta {
@@ -28,23 +30,6 @@ namespace compacta {
 namespace fs = std::filesystem;
 
 namespace {
-
-WorldSettings world_settings(const Scenario& s, double period_x) {
-  WorldSettings ws;
-  ws.time_step = s.time_step;
-  ws.gravity = {0.0, -s.gravity};
-  ws.periodic_x = true;
-  ws.period_x = period_x;
-  ws.particle_material = s.particles;
-  if (s.protocol.kind == ProtocolKind::vmin) {
-    // V_min (paper Sec. 2): cohesion and rolling friction off, Coulomb friction kept.
-    ws.particle_material.cohesion_force = 0.0;
-    ws.particle_material.rolling_friction = 0.0;
-  }
-  ws.solver = s.solver;
-  ws.solver.seed = s.seed;
-  return ws;
-}
 
 // σ̃ → σ: σ = σ̃ F_c / r^(d−1), d = 2 (paper Eq. 3).
 double stress_of(const Scenario& s, double sigma_tilde) {
@@ -110,6 +95,7 @@ class Run {
   std::chrono::steady_clock::time_point last_log_ = started_;
   std::uint64_t steps_this_session_ = 0;
   FolderLock lock_;
+  std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
 
 void Run::begin_protocol() {
@@ -133,6 +119,15 @@ void Run::begin_protocol() {
 }
 
 int Run::start_fresh() {
+  // Every check of the setup first (packing files read, packing built): a refused scenario
+  // creates no folder.
+  Packing packing;
+  const std::vector<ScenarioIssue> issues = check_setup(s_, &packing);
+  if (!issues.empty()) {
+    std::fprintf(stderr, "%s\n", ScenarioError(issues).what());
+    return kRunBadInput;
+  }
+  packing_ = std::move(packing);
   if (fs::exists(dir_) && !fs::is_directory(dir_)) {
     std::fprintf(stderr, "%s: --out names a file, not a folder\n", dir_.c_str());
     return kRunBadInput;
@@ -161,7 +156,8 @@ int Run::start_fresh() {
 }
 
 int Run::begin() {
-  const Packing packing = make_initial_packing(s_);
+  const Packing packing = packing_ ? std::move(*packing_) : make_initial_packing(s_);
+  packing_.reset();
   world_ = std::make_unique<World>(world_settings(s_, packing.period_x));
   box_ = place_packing(*world_, s_, packing);
   st_.floor = box_.floor.index;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -87,10 +88,15 @@ struct Scenario {
   ProtocolSpec protocol{};
   double time_step = 5e-3;  // Δt [time]
   SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000};
+  // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
+  // = solver_alert_distance × r) [r]
+  double solver_alert_distance = 0.1;
   double gravity = 0.0;  // g along −y [length/time²]
   OutputSpec output{};
   AnalysisSpec analysis{};
-  std::string source_dir;  // directory of the scenario file (not a key)
+  std::string source_dir;                // directory of the scenario file (not a key)
+  std::string source_file;               // the scenario file as named (not a key; messages)
+  std::map<std::string, int> key_lines;  // line of each key set in the file (not a key)
 };
 
 }  // namespace compacta

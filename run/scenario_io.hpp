@@ -32,8 +32,13 @@ class ScenarioError : public std::runtime_error {
 Scenario read_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& toml_text, const std::string& file_name);
 
-// Consistency of a whole scenario (geometry, protocol parameters); issues carry the key.
+// Consistency of a whole scenario (geometry, protocol parameters, physical sanity ranges);
+// issues carry the key and its line (for a cross-key issue, the line of one of its keys).
 std::vector<ScenarioIssue> check_scenario(const Scenario& s, const std::string& file_name);
+
+// The narrowest periodic box the engine accepts for disks up to radius r_max:
+// 4 (2 r_max + alert distance), the alert distance being solver.alert_distance × r.
+double min_period_x(const Scenario& s, double r_max);
 
 // The value of one key as text (strings without quotes).
 std::string scenario_value(const Scenario& s, const std::string& path);

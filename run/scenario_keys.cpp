@@ -134,12 +134,19 @@ ScenarioKey choice(std::string path, std::string help, F ref,
 // The keys of one Material, under `prefix`.
 template <class F>
 void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F ref) {
-  keys.push_back(real(prefix + ".friction", "1", "Coulomb friction coefficient mu",
-                      [=](Scenario& s) -> double& { return ref(s).friction; }));
-  keys.push_back(real(prefix + ".rolling_friction", "1",
-                      "rolling friction coefficient mu_r (threshold mu_r rbar (R_n + F_c))",
-                      [=](Scenario& s) -> double& { return ref(s).rolling_friction; }));
-  keys.push_back(real(prefix + ".cohesion_force", "force", "neck strength F_c (0: no cohesion)",
+  // μ and μ_r beyond 10⁴ are no physics (the contact sticks long before); the bound keeps
+  // μ R_n finite.
+  keys.push_back(real(
+      prefix + ".friction", "1", "Coulomb friction coefficient mu",
+      [=](Scenario& s) -> double& { return ref(s).friction; }, 0.0, 1e4));
+  keys.push_back(real(
+      prefix + ".rolling_friction", "1",
+      "rolling friction coefficient mu_r (threshold mu_r rbar (R_n + F_c))",
+      [=](Scenario& s) -> double& { return ref(s).rolling_friction; }, 0.0, 1e4));
+  keys.push_back(real(prefix + ".cohesion_force", "force",
+                      prefix == "particles"
+                          ? "neck strength F_c (> 0: also the unit of sigma~ = sigma r / F_c)"
+                          : "neck strength F_c (0: no cohesion)",
                       [=](Scenario& s) -> double& { return ref(s).cohesion_force; }));
   keys.push_back(real(
       prefix + ".cohesion_range", "length", "gap d_c at which a neck breaks",
@@ -247,14 +254,18 @@ std::vector<ScenarioKey> make_keys() {
                    "at rest: converged steps and every criterion above hold this long",
                    [](Scenario& s) -> double& { return s.protocol.rest_time; }));
   k.push_back(real(
-      "solver.time_step", "time", "time step dt",
+      "solver.time_step", "time", "time step dt (within [1e-9, 10] sqrt(rho r^3 / F_c))",
       [](Scenario& s) -> double& { return s.time_step; }, 0.0, 1e3, true));
   k.push_back(real(
-      "solver.tolerance", "1", "NLGS stops when sum|dR|/sum|R| < tolerance",
-      [](Scenario& s) -> double& { return s.solver.tolerance; }, 0.0, 1.0, true));
+      "solver.tolerance", "1", "NLGS stops when sum|dR|/sum|R| < tolerance (>= 1e-15)",
+      [](Scenario& s) -> double& { return s.solver.tolerance; }, 1e-15, 1.0));
   k.push_back(integer<int>(
       "solver.max_sweeps", "1", "cap on sweeps per step",
       [](Scenario& s) -> int& { return s.solver.max_sweeps; }, 1, 1e8));
+  k.push_back(real(
+      "solver.alert_distance", "r",
+      "lower bound of the per-pair alert distance, in particle radii (docs/physics.md, M3)",
+      [](Scenario& s) -> double& { return s.solver_alert_distance; }, 0.0, 100.0));
   k.push_back(boolean("solver.warm_start", "start from the last step's impulses",
                       [](Scenario& s) -> bool& { return s.solver.warm_start; }));
   k.push_back(choice<SweepOrder>("solver.order", "order of the contacts in a sweep",

@@ -38,7 +38,8 @@ const char* const kSeriesHeader =
     "time,step,piston_y,piston_vy,sigma_applied,sigma_tilde_applied,sigma_xx,sigma_yy,sigma_xy,"
     "sigma_kinetic_yy,sigma_piston,sigma_tilde_x,sigma_tilde_y,nu,volume_excess,z,"
     "z_no_rattlers,contacts,closed,necks,necks_formed,necks_broken,kinetic_energy,piston_work,"
-    "gravity_work,dissipated_energy,sweeps,residual,steps_at_cap\n";
+    "gravity_work,dissipated_energy,sweeps,residual,steps_at_cap,piston_kinetic_energy,drive_work,"
+    "piston_gravity_work,piston_impact_loss\n";
 const char* const kProfilesHeader = "time,bin,y,nu,vy\n";
 const char* const kLevelsHeader =
     "level,sigma_tilde,time,nu,volume_excess,sigma_tilde_x,sigma_tilde_y,sigma_tilde_piston,z,"
@@ -86,17 +87,19 @@ void OutputFiles::open(const fs::path& dir, bool append, std::uint64_t series_by
 void OutputFiles::write_series(const SeriesRow& r) {
   const Measurement& m = r.m;
   const double k = r.stress_scale;
-  std::fprintf(series_,
-               "%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-               "%.17g,%.17g,%.17g,%.17g,%u,%u,%u,%llu,%llu,%.17g,%.17g,%.17g,%.17g,%d,%.6g,%llu\n",
-               m.time, static_cast<unsigned long long>(r.step), m.piston_y, m.piston_vy,
-               r.applied_stress, r.applied_stress * k, m.sigma_xx, m.sigma_yy, m.sigma_xy,
-               m.sigma_kinetic_yy, m.sigma_piston, m.sigma_xx * k, m.sigma_yy * k, m.nu,
-               m.volume_excess, m.z, m.z_no_rattlers, m.contacts, m.closed, m.necks,
-               static_cast<unsigned long long>(r.run.necks_formed),
-               static_cast<unsigned long long>(r.run.necks_broken), m.kinetic_energy, r.piston_work,
-               r.gravity_work, r.dissipated, r.last.sweeps, r.last.residual,
-               static_cast<unsigned long long>(r.run.steps_at_cap));
+  std::fprintf(
+      series_,
+      "%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+      "%.17g,%.17g,%.17g,%.17g,%u,%u,%u,%llu,%llu,%.17g,%.17g,%.17g,%.17g,%d,%.6g,%llu,%.17g,"
+      "%.17g,%.17g,%.17g\n",
+      m.time, static_cast<unsigned long long>(r.step), m.piston_y, m.piston_vy, r.applied_stress,
+      r.applied_stress * k, m.sigma_xx, m.sigma_yy, m.sigma_xy, m.sigma_kinetic_yy, m.sigma_piston,
+      m.sigma_xx * k, m.sigma_yy * k, m.nu, m.volume_excess, m.z, m.z_no_rattlers, m.contacts,
+      m.closed, m.necks, static_cast<unsigned long long>(r.run.necks_formed),
+      static_cast<unsigned long long>(r.run.necks_broken), m.kinetic_energy, r.piston_work,
+      r.gravity_work, r.dissipated, r.last.sweeps, r.last.residual,
+      static_cast<unsigned long long>(r.run.steps_at_cap), r.piston_kinetic, r.drive_work,
+      r.piston_gravity_work, r.piston_impact_loss);
 }
 
 void OutputFiles::write_profile(const World& world, const scenes::CompactionBox& box, int bins) {

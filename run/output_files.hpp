@@ -31,6 +31,10 @@ struct SeriesRow {
   double piston_work = 0.0;
   double gravity_work = 0.0;
   double dissipated = 0.0;
+  double piston_kinetic = 0.0;  // the piston's own book (docs/formats.md, "Energy books")
+  double drive_work = 0.0;
+  double piston_gravity_work = 0.0;
+  double piston_impact_loss = 0.0;
   RunStats run;
   StepStats last;
 };

@@ -67,7 +67,11 @@ class Run {
     return st_.applied_stress +
            s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
   }
-  void after_step(double piston_y_before);
+  void after_step(double piston_y_before, double piston_vy_before);
+  double piston_kinetic_energy() const {
+    const double v = world_->velocity(box_.piston).y;
+    return 0.5 * world_->mass(box_.piston) * v * v;
+  }
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
@@ -167,6 +171,7 @@ int Run::begin() {
   begin_protocol();
   const Measurement m = measure(*world_, box_, nu_max_);
   st_.initial_kinetic = m.kinetic_energy;
+  st_.initial_piston_kinetic = piston_kinetic_energy();
   st_.initial_nu = m.nu;
   st_.initial_z = m.z;
   open_outputs(false);
@@ -248,6 +253,7 @@ int Run::loop() {
   bool running = true;
   while (running) {
     const double y_before = world_->position(box_.piston).y;
+    const double vy_before = world_->velocity(box_.piston).y;
     if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
       const BodyId d = box_.disks.front();
       world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
@@ -257,7 +263,7 @@ int Run::loop() {
       world_->step();
       ++st_.step;
       ++steps_this_session_;
-      after_step(y_before);
+      after_step(y_before, vy_before);
       why = divergence(*world_, box_, s_, st_);
     } catch (const std::runtime_error& e) {
       // The engine refuses a state it cannot step (a periodic box narrower than what a body
@@ -298,12 +304,27 @@ int Run::loop() {
   return kRunOk;
 }
 
-void Run::after_step(double y_before) {
+void Run::after_step(double y_before, double vy_before) {
   const double dy = world_->position(box_.piston).y - y_before;
   // Work of the piston on the particles: the force the particles feel from it times its
   // displacement (positive when it compresses).
   const Vec2 on_piston = world_->contact_force_on(box_.piston);
-  st_.piston_work += -on_piston.y * dy;
+  const double work = -on_piston.y * dy;
+  st_.piston_work += work;
+  // The piston's own book (docs/formats.md, "Energy books"). Implicit Euler moves it by
+  // Δy = Δt v⁺, so M_p (v⁺ − v⁻) v⁺ = ΔE_kin,p + ½ M_p (v⁺ − v⁻)²: the drive's and gravity's work
+  // on it equals the work it passes on, its kinetic energy gained and ½ M_p (Δv)², the energy
+  // the scheme dissipates in the velocity jumps of impacts. A prescribed velocity takes from its
+  // drive exactly what it passes on.
+  if (s_.protocol.kind == ProtocolKind::strain) {
+    st_.drive_work += work;
+  } else {
+    const double m_p = world_->mass(box_.piston);
+    const double dv = world_->velocity(box_.piston).y - vy_before;
+    st_.drive_work += st_.applied_stress * world_->settings().period_x * -dy;
+    st_.piston_gravity_work += m_p * -s_.gravity * dy;
+    st_.piston_impact_loss += 0.5 * m_p * dv * dv;
+  }
   if (s_.gravity != 0.0) {
     const double dt = s_.time_step;
     for (const BodyId d : box_.disks) {
@@ -399,6 +420,10 @@ void Run::write_series_row() {
   row.piston_work = st_.piston_work;
   row.gravity_work = st_.gravity_work;
   row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
+  row.piston_kinetic = piston_kinetic_energy();
+  row.drive_work = st_.drive_work;
+  row.piston_gravity_work = st_.piston_gravity_work;
+  row.piston_impact_loss = st_.piston_impact_loss;
   row.run = world_->run_stats();
   row.last = world_->last_step();
   files_.write_series(row);
@@ -525,6 +550,11 @@ void Run::write_summary(const char* status) {
   f["piston_work"] = st_.piston_work;
   f["dissipated_energy"] =
       st_.piston_work + st_.gravity_work - (m.kinetic_energy - st_.initial_kinetic);
+  f["gravity_work"] = st_.gravity_work;
+  f["piston_kinetic_energy"] = piston_kinetic_energy();
+  f["drive_work"] = st_.drive_work;
+  f["piston_gravity_work"] = st_.piston_gravity_work;
+  f["piston_impact_loss"] = st_.piston_impact_loss;
   j["final"] = f;
   j["necks_formed"] = r.necks_formed;
   j["necks_broken"] = r.necks_broken;

@@ -79,7 +79,8 @@ struct WorldSettings {
   // pair's alert adds its own approach in Δt and its bodies' extensions, and after the solve
   // (stage 5b) a pair the solved velocities would close gets a row and the solve resumes around
   // it (up to 64 rounds a step), so no impact is missed: this value trades rows against those
-  // rounds.
+  // rounds. A length: give it in units of the particle radius (scenarios: solver.alert_distance
+  // × r), or a scene with every length scaled is not the same scene.
   double alert_distance = 0.1;
   SolverSettings solver{};
 };

@@ -126,7 +126,7 @@ Checkpoint decode_checkpoint(std::string_view bytes) {
   }
   c.vtk_times.resize(frames);
   const std::string_view times = in.take(frames * sizeof(double), "frame times");
-  std::memcpy(c.vtk_times.data(), times.data(), times.size());
+  if (!times.empty()) std::memcpy(c.vtk_times.data(), times.data(), times.size());
   for (const double t : c.vtk_times) {
     if (!std::isfinite(t)) bad("a frame time is not finite");
   }

@@ -4,7 +4,8 @@
 set -euo pipefail
 packages=(g++ make cmake ninja-build pkg-config libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
-          python3-numpy python3-scipy python3-matplotlib python3-vtk9)
+          python3-numpy python3-scipy python3-matplotlib python3-vtk9
+          clang libclang-rt-14-dev)  # clang + libFuzzer: the fuzz targets (fuzz/)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -32,15 +32,8 @@ ShockScene make_shock_scene(const Scenario& s) {
   ShockScene scene;
   scene.scenario = s;
   const Packing packing = make_initial_packing(s);
-  // As run/runner.cpp world_settings(): periodic box, the scenario's law and solver.
-  WorldSettings ws;
-  ws.time_step = s.time_step;
-  ws.gravity = {0.0, -s.gravity};
-  ws.periodic_x = true;
-  ws.period_x = packing.period_x;
-  ws.particle_material = s.particles;
-  ws.solver = s.solver;
-  ws.solver.seed = s.solver.seed != 0 ? s.solver.seed : s.seed;
+  // As `compacta run` (run/packing_setup.hpp): periodic box, the scenario's law and solver.
+  const WorldSettings ws = world_settings(s, packing.period_x);
   scene.world = std::make_unique<World>(ws);
   scene.box = place_packing(*scene.world, s, packing);
   // Shock: the full stress σ = σ̃ F_c / r on the piston from t = 0 (paper Eq. 3, 2D).

@@ -39,7 +39,9 @@ bool rest_after_step(RestRule rule, const RestBounds& b, const RestSample& x, Re
   // Settled: means over a window of rest_time. A solver that stops at its tolerance leaves the
   // velocities and forces of a jammed packing jittering around their rest values; the means
   // see through the jitter where per-step bounds never hold. Windows follow each other, so a
-  // run comes to rest at most two windows after it has settled.
+  // run comes to rest at most two windows after it has settled. No kinetic-energy bound: the
+  // jitter's kinetic energy scales with ε² (measured at N = 242, ε = 10⁻³: 10⁻⁸ F_c r per
+  // particle, the strict bound, while the piston crept by 3·10⁻⁶ r per unit time).
   if (st.window_steps == 0) {
     st.window_y0 = x.piston_y;
     st.window_kinetic = 0.0;

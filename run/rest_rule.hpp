@@ -22,7 +22,7 @@ struct RestState {
   std::uint64_t quiet_steps = 0;   // strict: consecutive steps within every bound
   std::uint64_t window_steps = 0;  // settled: steps of the current window
   double window_y0 = 0.0;          // settled: piston height at the window's start
-  double window_kinetic = 0.0;     // settled: sums over the window
+  double window_kinetic = 0.0;     // settled: sums over the window (kinetic: reported only)
   double window_stress = 0.0;
 };
 

@@ -9,16 +9,22 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "checkpoint.hpp"
+#include "divergence.hpp"
 #include "measure.hpp"
 #include "observables.hpp"
 #include "output_files.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "run_folder.hpp"
+#include "run_state.hpp"
 #include "scenario_io.hpp"
+#include "setup_check.hpp"
 #include "version.hpp"
 
 namespace compacta {
@@ -26,46 +32,6 @@ namespace compacta {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint64_t kCheckpointMagic = 0x314b43504d4f43ull;  // "COMPCK1"
-
-// Everything of the run besides the World that later steps and outputs depend on. Trivially
-// copyable: it is written into the checkpoint as it is.
-struct RunState {
-  std::uint64_t step = 0;
-  std::int32_t level = 0;  // quasi-static level
-  std::uint64_t level_start_step = 0;
-  RestState rest;               // the rest rule's memory (rest_rule.hpp)
-  double applied_stress = 0.0;  // σ on the piston now [force/length]
-  double piston_work = 0.0;     // work of the piston on the particles
-  double gravity_work = 0.0;
-  double initial_kinetic = 0.0;
-  double initial_nu = 0.0;
-  double initial_z = 0.0;
-  std::uint32_t floor = 0, piston = 0;  // body indices
-  double period_x = 0.0;                // L_x of the packing [length]
-  std::int32_t vtk_frames = 0;
-  std::uint64_t series_bytes = 0, profiles_bytes = 0, levels_bytes = 0;
-  std::int32_t finished = 0;  // 1 at rest / target reached, 2 time limit
-  double wall_seconds = 0.0;
-};
-
-WorldSettings world_settings(const Scenario& s, double period_x) {
-  WorldSettings ws;
-  ws.time_step = s.time_step;
-  ws.gravity = {0.0, -s.gravity};
-  ws.periodic_x = true;
-  ws.period_x = period_x;
-  ws.particle_material = s.particles;
-  if (s.protocol.kind == ProtocolKind::vmin) {
-    // V_min (paper Sec. 2): cohesion and rolling friction off, Coulomb friction kept.
-    ws.particle_material.cohesion_force = 0.0;
-    ws.particle_material.rolling_friction = 0.0;
-  }
-  ws.solver = s.solver;
-  ws.solver.seed = s.solver.seed != 0 ? s.solver.seed : s.seed;
-  return ws;
-}
 
 // σ̃ → σ: σ = σ̃ F_c / r^(d−1), d = 2 (paper Eq. 3).
 double stress_of(const Scenario& s, double sigma_tilde) {
@@ -92,7 +58,9 @@ class Run {
   int resume();
 
  private:
+  int begin();  // from the resolved scenario: packing, first outputs, first checkpoint, loop
   int loop();
+  const char* finished_status() const { return st_.finished == 1 ? "finished" : "time_limit"; }
   void begin_protocol();
   bool step_protocol();  // false when the run is over
   // The stress the particles must carry at rest [force/length]: the applied stress plus the
@@ -101,8 +69,11 @@ class Run {
     return st_.applied_stress +
            s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
   }
-  void after_step(double piston_y_before);
-  bool diverged(std::string& why) const;
+  void after_step(double piston_y_before, double piston_vy_before);
+  double piston_kinetic_energy() const {
+    const double v = world_->velocity(box_.piston).y;
+    return 0.5 * world_->mass(box_.piston) * v * v;
+  }
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
@@ -129,6 +100,8 @@ class Run {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_log_ = started_;
   std::uint64_t steps_this_session_ = 0;
+  FolderLock lock_;
+  std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
 
 void Run::begin_protocol() {
@@ -152,16 +125,45 @@ void Run::begin_protocol() {
 }
 
 int Run::start_fresh() {
-  if (fs::exists(dir_) && !fs::is_empty(dir_)) {
+  // Every check of the setup first (packing files read, packing built): a refused scenario
+  // creates no folder.
+  Packing packing;
+  const std::vector<ScenarioIssue> issues = check_setup(s_, &packing);
+  if (!issues.empty()) {
+    std::fprintf(stderr, "%s\n", ScenarioError(issues).what());
+    return kRunBadInput;
+  }
+  packing_ = std::move(packing);
+  if (fs::exists(dir_) && !fs::is_directory(dir_)) {
+    std::fprintf(stderr, "%s: --out names a file, not a folder\n", dir_.c_str());
+    return kRunBadInput;
+  }
+  fs::create_directories(dir_);
+  std::string why;
+  if (!lock_.acquire(dir_, why)) {
+    std::fprintf(stderr, "%s: %s\n", dir_.c_str(), why.c_str());
+    return kRunBadInput;
+  }
+  if (!holds_no_run(dir_)) {
     std::fprintf(stderr,
                  "%s: output folder exists and is not empty; choose another --out or continue "
                  "it with --resume\n",
                  dir_.c_str());
     return kRunBadInput;
   }
-  fs::create_directories(dir_);
+  if (s_.packing.kind == PackingKind::file) {
+    // The resolved scenario names the packing by its absolute path, so that it reads back
+    // from the run folder (--resume) as from anywhere else.
+    s_.packing.file =
+        fs::absolute(fs::path(s_.source_dir) / s_.packing.file).lexically_normal().string();
+  }
   write_text_atomically(dir_ / "scenario.toml", write_scenario(s_));
-  const Packing packing = make_initial_packing(s_);
+  return begin();
+}
+
+int Run::begin() {
+  const Packing packing = packing_ ? std::move(*packing_) : make_initial_packing(s_);
+  packing_.reset();
   world_ = std::make_unique<World>(world_settings(s_, packing.period_x));
   box_ = place_packing(*world_, s_, packing);
   st_.floor = box_.floor.index;
@@ -171,6 +173,7 @@ int Run::start_fresh() {
   begin_protocol();
   const Measurement m = measure(*world_, box_, nu_max_);
   st_.initial_kinetic = m.kinetic_energy;
+  st_.initial_piston_kinetic = piston_kinetic_energy();
   st_.initial_nu = m.nu;
   st_.initial_z = m.z;
   open_outputs(false);
@@ -188,14 +191,50 @@ int Run::start_fresh() {
 }
 
 int Run::resume() {
+  if (!fs::is_directory(dir_)) {
+    std::fprintf(stderr, "%s: no such run folder\n", dir_.c_str());
+    return kRunBadInput;
+  }
+  std::string why;
+  if (!lock_.acquire(dir_, why)) {
+    std::fprintf(stderr, "%s: %s\n", dir_.c_str(), why.c_str());
+    return kRunBadInput;
+  }
   const fs::path scenario = dir_ / "scenario.toml";
-  if (!fs::exists(scenario) || !fs::exists(dir_ / "checkpoint.bin")) {
-    std::fprintf(stderr, "%s: no scenario.toml and checkpoint.bin to resume from\n", dir_.c_str());
+  if (!fs::exists(scenario)) {
+    if (holds_no_run(dir_)) {
+      std::fprintf(stderr,
+                   "%s: the run was stopped before it wrote scenario.toml, there is nothing to "
+                   "resume; start it again with `compacta run SCENARIO --out %s` (the folder "
+                   "counts as empty)\n",
+                   dir_.c_str(), dir_.c_str());
+    } else {
+      std::fprintf(stderr, "%s: no scenario.toml: not a compacta run folder\n", dir_.c_str());
+    }
     return kRunBadInput;
   }
   s_ = read_scenario(scenario.string());
-  read_checkpoint();
+  if (!fs::exists(dir_ / "checkpoint.bin")) {
+    // Stopped before its first checkpoint (while the initial outputs were written): nothing
+    // of the run is lost, it starts again from its resolved scenario, to the same bits.
+    if (!o_.quiet) {
+      std::printf("%s: no checkpoint yet, starting again from scenario.toml\n", dir_.c_str());
+    }
+    return begin();
+  }
+  try {
+    read_checkpoint();
+  } catch (const CheckpointError& e) {
+    std::fprintf(stderr,
+                 "%s: cannot resume: %s\n(the folder is left as it is; start the run again "
+                 "in a new folder)\n",
+                 dir_.c_str(), e.what());
+    return kRunBadInput;
+  }
   if (st_.finished) {
+    // summary.json is written before the finished checkpoint; a folder without it (another
+    // version's order) gets it from the final state.
+    if (!fs::exists(dir_ / "summary.json")) write_summary(finished_status());
     std::fprintf(stderr, "%s: this run has already finished\n", dir_.c_str());
     return kRunOk;
   }
@@ -216,16 +255,24 @@ int Run::loop() {
   bool running = true;
   while (running) {
     const double y_before = world_->position(box_.piston).y;
+    const double vy_before = world_->velocity(box_.piston).y;
     if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
       const BodyId d = box_.disks.front();
-      world_->set_velocity(d, {std::nan(""), 0.0}, 0.0);  // test hook: a solver blow-up
+      world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
     }
-    world_->step();
-    ++st_.step;
-    ++steps_this_session_;
-    after_step(y_before);
     std::string why;
-    if (diverged(why)) {
+    try {
+      world_->step();
+      ++st_.step;
+      ++steps_this_session_;
+      after_step(y_before, vy_before);
+      why = divergence(*world_, box_, s_, st_);
+    } catch (const std::runtime_error& e) {
+      // The engine refuses a state it cannot step (a periodic box narrower than what a body
+      // crosses in one step): a blow-up like any other.
+      why = std::string("the engine stopped: ") + e.what();
+    }
+    if (!why.empty()) {
       flush_outputs();
       std::fprintf(stderr,
                    "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
@@ -252,49 +299,40 @@ int Run::loop() {
   if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
   write_packing(dir_ / "final_packing.csv");
   log_progress(true);
+  // summary.json first: a checkpoint that says "finished" implies the summary exists (killed
+  // between the two, --resume runs the end again from the last periodic checkpoint).
+  write_summary(finished_status());
   write_checkpoint();  // the finished state, so --resume says it is done
-  write_summary(st_.finished == 1 ? "finished" : "time_limit");
   return kRunOk;
 }
 
-void Run::after_step(double y_before) {
+void Run::after_step(double y_before, double vy_before) {
   const double dy = world_->position(box_.piston).y - y_before;
   // Work of the piston on the particles: the force the particles feel from it times its
   // displacement (positive when it compresses).
   const Vec2 on_piston = world_->contact_force_on(box_.piston);
-  st_.piston_work += -on_piston.y * dy;
+  const double work = -on_piston.y * dy;
+  st_.piston_work += work;
+  // The piston's own book (docs/formats.md, "Energy books"). Implicit Euler moves it by
+  // Δy = Δt v⁺, so M_p (v⁺ − v⁻) v⁺ = ΔE_kin,p + ½ M_p (v⁺ − v⁻)²: the drive's and gravity's work
+  // on it equals the work it passes on, its kinetic energy gained and ½ M_p (Δv)², the energy
+  // the scheme dissipates in the velocity jumps of impacts. A prescribed velocity takes from its
+  // drive exactly what it passes on.
+  if (s_.protocol.kind == ProtocolKind::strain) {
+    st_.drive_work += work;
+  } else {
+    const double m_p = world_->mass(box_.piston);
+    const double dv = world_->velocity(box_.piston).y - vy_before;
+    st_.drive_work += st_.applied_stress * world_->settings().period_x * -dy;
+    st_.piston_gravity_work += m_p * -s_.gravity * dy;
+    st_.piston_impact_loss += 0.5 * m_p * dv * dv;
+  }
   if (s_.gravity != 0.0) {
     const double dt = s_.time_step;
     for (const BodyId d : box_.disks) {
       st_.gravity_work += world_->mass(d) * (-s_.gravity) * world_->velocity(d).y * dt;
     }
   }
-}
-
-bool Run::diverged(std::string& why) const {
-  const double y = world_->position(box_.piston).y;
-  if (!std::isfinite(y) || !std::isfinite(world_->velocity(box_.piston).y)) {
-    why = "the piston position is not finite";
-    return true;
-  }
-  if (!std::isfinite(world_->last_step().residual)) {
-    why = "the solver residual is not finite";
-    return true;
-  }
-  const double r = s_.packing.radius;
-  for (const BodyId d : box_.disks) {
-    const Vec2 x = world_->position(d);
-    const Vec2 v = world_->velocity(d);
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(v.x) || !std::isfinite(v.y)) {
-      why = "a particle position or velocity is not finite";
-      return true;
-    }
-    if (x.y < -r || x.y > y + r) {
-      why = "a particle left the box between floor and piston";
-      return true;
-    }
-  }
-  return false;
 }
 
 bool Run::step_protocol() {
@@ -374,6 +412,10 @@ void Run::write_series_row() {
   row.piston_work = st_.piston_work;
   row.gravity_work = st_.gravity_work;
   row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
+  row.piston_kinetic = piston_kinetic_energy();
+  row.drive_work = st_.drive_work;
+  row.piston_gravity_work = st_.piston_gravity_work;
+  row.piston_impact_loss = st_.piston_impact_loss;
   row.run = world_->run_stats();
   row.last = world_->last_step();
   files_.write_series(row);
@@ -411,34 +453,47 @@ void Run::write_checkpoint() {
   st_.wall_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   started_ = std::chrono::steady_clock::now();
-  std::ostringstream out(std::ios::binary);
-  out.write(reinterpret_cast<const char*>(&kCheckpointMagic), sizeof kCheckpointMagic);
-  out.write(reinterpret_cast<const char*>(&st_), sizeof st_);
-  out.write(reinterpret_cast<const char*>(&nu_max_), sizeof nu_max_);
-  const std::uint64_t frames = vtk_times_.size();
-  out.write(reinterpret_cast<const char*>(&frames), sizeof frames);
-  out.write(reinterpret_cast<const char*>(vtk_times_.data()),
-            static_cast<std::streamsize>(frames * sizeof(double)));
-  world_->write_state(out);
-  write_text_atomically(dir_ / "checkpoint.bin", out.str());
+  Checkpoint c;
+  c.scenario_hash = fnv1a(write_scenario(s_));
+  c.run = st_;
+  c.nu_max = nu_max_;
+  c.vtk_times = vtk_times_;
+  std::ostringstream world(std::ios::binary);
+  world_->write_state(world);
+  c.world_state = world.str();
+  write_text_atomically(dir_ / "checkpoint.bin", encode_checkpoint(c));
 }
 
 void Run::read_checkpoint() {
-  std::ifstream in(dir_ / "checkpoint.bin", std::ios::binary);
-  std::uint64_t magic = 0;
-  in.read(reinterpret_cast<char*>(&magic), sizeof magic);
-  if (!in || magic != kCheckpointMagic) throw std::runtime_error("checkpoint.bin is not valid");
-  in.read(reinterpret_cast<char*>(&st_), sizeof st_);
-  in.read(reinterpret_cast<char*>(&nu_max_), sizeof nu_max_);
-  std::uint64_t frames = 0;
-  in.read(reinterpret_cast<char*>(&frames), sizeof frames);
-  if (!in || frames > (1u << 30)) throw std::runtime_error("checkpoint.bin is truncated");
-  vtk_times_.resize(frames);
-  in.read(reinterpret_cast<char*>(vtk_times_.data()),
-          static_cast<std::streamsize>(frames * sizeof(double)));
+  const fs::path path = dir_ / "checkpoint.bin";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(path.string() + ": cannot open");
+  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+  const Checkpoint c = decode_checkpoint(bytes);
+  if (c.scenario_hash != fnv1a(write_scenario(s_))) {
+    throw CheckpointError(
+        "scenario.toml is not the scenario this checkpoint was written with (edited or "
+        "corrupt)");
+  }
   // A World with the scenario's settings, then its complete state from the checkpoint.
-  world_ = std::make_unique<World>(world_settings(s_, st_.period_x));
-  world_->read_state(in);
+  auto world = std::make_unique<World>(world_settings(s_, c.run.period_x));
+  restore_world(c, *world);
+  // The CSV files are cut back to the recorded sizes: they must be at least that long.
+  const std::pair<const char*, std::uint64_t> files[] = {{"series.csv", c.run.series_bytes},
+                                                         {"profiles.csv", c.run.profiles_bytes},
+                                                         {"levels.csv", c.run.levels_bytes}};
+  for (const auto& [name, bytes_recorded] : files) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir_ / name, ec);
+    if (ec || size < bytes_recorded) {
+      throw CheckpointError(std::string(name) + " is missing or shorter than the checkpoint " +
+                            "records (" + std::to_string(bytes_recorded) + " bytes)");
+    }
+  }
+  st_ = c.run;
+  nu_max_ = c.nu_max;
+  vtk_times_ = c.vtk_times;
+  world_ = std::move(world);
   box_.floor = {st_.floor};
   box_.piston = {st_.piston};
   box_.disks.clear();
@@ -487,6 +542,11 @@ void Run::write_summary(const char* status) {
   f["piston_work"] = st_.piston_work;
   f["dissipated_energy"] =
       st_.piston_work + st_.gravity_work - (m.kinetic_energy - st_.initial_kinetic);
+  f["gravity_work"] = st_.gravity_work;
+  f["piston_kinetic_energy"] = piston_kinetic_energy();
+  f["drive_work"] = st_.drive_work;
+  f["piston_gravity_work"] = st_.piston_gravity_work;
+  f["piston_impact_loss"] = st_.piston_impact_loss;
   j["final"] = f;
   j["necks_formed"] = r.necks_formed;
   j["necks_broken"] = r.necks_broken;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,8 @@ enum class ProtocolKind : std::uint8_t { shock, strain, vmin, quasistatic };
 // How a run decides that it is at rest (docs/formats.md, "When a run ends").
 enum class RestRule : std::uint8_t {
   // Window means over rest_time, blind to the solver's jitter: the mean piston speed (net
-  // displacement over the window / rest_time), the mean kinetic energy per particle and the
-  // mean stress of the particles on the piston against the load. Windows follow each other.
+  // displacement over the window / rest_time) below rest_velocity and the mean stress of the
+  // particles on the piston against the load. Windows follow each other. No kinetic bound.
   settled,
   // Every step of rest_time: converged (unless rest_converged is false), |piston velocity|,
   // kinetic energy and stress balance each below their bounds (the rule before 2026-12-16).
@@ -99,10 +100,15 @@ struct Scenario {
   double time_step = 5e-3;  // Δt [time]
   // The solver; solver.seed 0 takes the scenario's seed.
   SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000, .seed = 0};
+  // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
+  // = solver_alert_distance × r) [r]
+  double solver_alert_distance = 0.1;
   double gravity = 0.0;  // g along −y [length/time²]
   OutputSpec output{};
   AnalysisSpec analysis{};
-  std::string source_dir;  // directory of the scenario file (not a key)
+  std::string source_dir;                // directory of the scenario file (not a key)
+  std::string source_file;               // the scenario file as named (not a key; messages)
+  std::map<std::string, int> key_lines;  // line of each key set in the file (not a key)
 };
 
 }  // namespace compacta

@@ -7,7 +7,8 @@ import sys
 import time
 from pathlib import Path
 
-from .runs import ScenarioChanged, find_compacta
+from . import runs
+from .runs import ScenarioChanged, StudyInterrupted, StudyLocked, find_compacta
 from .studies import NAMES, STUDIES, common
 
 
@@ -24,6 +25,20 @@ def main(argv: list[str] | None = None) -> int:
     st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"
     )
+    st.add_argument(
+        "--executor",
+        choices=("local", "mpi"),
+        default="local",
+        help="local: --jobs runs at a time on this machine; mpi: the ranks of the MPI job "
+        "this command was started in (mpiexec --enable-recovery -n N ...; docs/cluster.md)",
+    )
+    st.add_argument(
+        "--heartbeat",
+        type=float,
+        default=runs.HEARTBEAT,
+        help=f"seconds between a running run's lease rewrites (default {runs.HEARTBEAT:g}); "
+        f"a run whose lease is {runs.LEASE_TIMEOUT_BEATS} heartbeats old is taken as lost",
+    )
     st.add_argument("--compacta", type=Path, default=None, help="compacta executable")
     st.add_argument(
         "--shock", type=Path, default=None, help="folder of a shock study to compare with"
@@ -37,7 +52,24 @@ def main(argv: list[str] | None = None) -> int:
         help="do not run anything: analyse the runs that are there",
     )
     sub.add_parser("list", help="list the studies")
+    co = sub.add_parser(
+        "cost",
+        help="the cost model: CPU-seconds per run by N and σ̃ from finished study folders, and "
+        "the expected wall time of a study on 1, 4, 16 nodes (docs/cluster.md)",
+    )
+    co.add_argument("folders", nargs="+", type=Path, help="study folders with finished runs")
+    co.add_argument("--study", default="shock", help="the study to estimate (full size)")
+    co.add_argument("--nodes", type=int, nargs="+", default=[1, 4, 16])
+    co.add_argument("--cores", type=int, default=64, help="cores (ranks) per node")
+    co.add_argument("--exponent", type=float, default=None,
+                    help="cost ∝ N^exponent (default: fitted, or 2 if N does not vary enough)")
     args = ap.parse_args(argv)
+
+    if args.command == "cost":
+        from . import costs
+
+        print(costs.main(args))
+        return 0
 
     if args.command == "list":
         for name in sorted(NAMES):
@@ -57,22 +89,40 @@ def main(argv: list[str] | None = None) -> int:
         compacta=exe,
         options={"shock": args.shock, "quasistatic": args.quasistatic},
         analyse_only=args.analyse_only,
+        heartbeat=args.heartbeat,
     )
+    # SIGTERM and SIGINT stop the runs, wait for them and leave (exit 128 + signal).
+    runs.install_stop_handlers()
+    if args.executor == "mpi" and not args.analyse_only:
+        from . import mpi_exec
+
+        with mpi_exec.Session() as session:  # worker ranks serve runs in here and leave
+            ctx.mpi = session
+            return _study(args, ctx)
+    return _study(args, ctx)
+
+
+def _study(args, ctx) -> int:
     start = time.monotonic()
     try:
         summary = STUDIES[args.name].run(ctx)
-    except ScenarioChanged as e:
+    except (ScenarioChanged, StudyLocked) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, StudyInterrupted) as e:
+        if ctx.mpi is not None:
+            raise  # the MPI session ends the job
         print("interrupted: run the same command again to resume", file=sys.stderr)
-        return 130
+        return 128 + getattr(e, "signum", 2)
     elapsed = time.monotonic() - start
     print(f"{args.name}: {ctx.out / 'report.md'} ({elapsed:.0f} s)")
     for key in ("beta", "beta_err", "sigma_crossover", "alpha", "alpha_err", "beta_predicted",
                 "sigma_ratio", "sigma_ratio_err"):
         if isinstance(summary, dict) and summary.get(key) is not None:
             print(f"  {key} = {summary[key]:.4g}")
+    if ctx.mpi is not None and ctx.mpi.lost:
+        print("runs were lost with their workers (DIR/status.txt); the same command resumes "
+              "them", file=sys.stderr)
     return 0
 
 

@@ -15,6 +15,7 @@ NAMES = {
     "fractal": "fractal",
     "laws": "laws",
     "convergence": "convergence",
+    "tiny": "tiny",
     "all": "suite",
 }
 

@@ -175,6 +175,8 @@ class Context:
     options: dict[str, Any] = field(default_factory=dict)
     log: Any = None
     analyse_only: bool = False
+    mpi: Any = None  # an mpi_exec.Session on rank 0 of an MPI job: the runs go to its ranks
+    heartbeat: float = runs.HEARTBEAT
 
     def run_dir(self, run_id: str) -> Path:
         return self.out / "runs" / run_id
@@ -187,7 +189,11 @@ class Context:
             return {}
         if self.compacta is None:
             self.compacta = runs.find_compacta()
-        return runs.run_all(self.out, specs, self.compacta, self.jobs, log=self.log)
+        if self.mpi is not None:
+            return self.mpi.run_all(self.out, specs, self.compacta, log=self.log,
+                                    heartbeat=self.heartbeat)
+        return runs.run_all(self.out, specs, self.compacta, self.jobs, log=self.log,
+                            heartbeat=self.heartbeat)
 
     def sub(self, name: str, **options) -> "Context":
         """A context for another study in DIR/<name> (for studies that need another's data)."""
@@ -199,6 +205,8 @@ class Context:
             {**self.options, **options},
             self.log,
             self.analyse_only,
+            self.mpi,
+            self.heartbeat,
         )
 
 

@@ -34,6 +34,7 @@ from pathlib import Path
 from . import runs
 
 _worker_handlers = {"installed": False}
+SHUTDOWN_TIMEOUT = 60.0  # seconds rank 0 waits for the worker ranks to leave
 
 
 def _worker_signal(signum, frame):  # noqa: ARG001
@@ -111,8 +112,8 @@ class Session:
             self.pool = self._ctx.__enter__()
         except runs.StudyInterrupted as e:  # a worker rank stopped while it waited for work
             _leave(128 + e.signum)
-        if self.pool is None:  # a worker rank: the job has ended
-            _leave(0)
+        if self.pool is None:  # a worker rank: the job has ended; exit through MPI_Finalize
+            raise SystemExit(0)
         return self
 
     @property
@@ -144,11 +145,21 @@ class Session:
         return out
 
     def __exit__(self, exc_type, exc, tb):
-        if exc_type is None and not self.lost:
-            self._ctx.__exit__(None, None, None)  # stops the worker ranks
-            return False
+        if exc_type in (None, SystemExit) and not self.lost:
+            # Stops the worker ranks. A rank that died while it waited for work (no run lost)
+            # never answers: then the job is ended below.
+            import threading
+
+            t = threading.Thread(target=self._ctx.__exit__, args=(None, None, None), daemon=True)
+            t.start()
+            t.join(SHUTDOWN_TIMEOUT)
+            if not t.is_alive():
+                return False
+            print(f"a worker rank did not answer the shutdown in {SHUTDOWN_TIMEOUT:g} s; "
+                  "ending the job", file=sys.stderr)
+            exc_type = None
         # A dead or stopped worker never answers the shutdown: end the job here.
-        code = 3 if exc_type is None else (128 + exc.signum if isinstance(exc, runs.StudyInterrupted)
+        code = 3 if exc_type in (None, SystemExit) else (128 + exc.signum if isinstance(exc, runs.StudyInterrupted)
                                            else 1)
         if exc_type is not None and not isinstance(exc, (runs.StudyInterrupted, SystemExit)):
             import traceback

@@ -537,11 +537,11 @@ class Progress:
 
     def line(self, n: dict[str, Any]) -> str:
         est = ("estimate after the first finished run" if n["cpu_hours_left_estimate"] is None
-               else f"~{_hours(n['cpu_hours_left_estimate'])} core-h left "
-                    f"(~{_hours(n['wall_hours_left_estimate'])} h wall on {n['slots']} slots)")
+               else f"~{_hours(n['cpu_hours_left_estimate'], 'core-')} left "
+                    f"(~{_hours(n['wall_hours_left_estimate'])} on {n['slots']} slots)")
         extra = "".join(f", {len(n[k])} {k}" for k in ("lost", "failed", "interrupted") if n[k])
         return (f"progress: {n['done']}/{n['runs']} done, {n['running']} running, {n['left']} "
-                f"left{extra}; {_hours(n['cpu_hours_used'])} core-h used, {est}")
+                f"left{extra}; {_hours(n['cpu_hours_used'], 'core-')} used, {est}")
 
     def update(self, force: bool = False) -> None:
         n = self.numbers()
@@ -563,8 +563,12 @@ class Progress:
             self.say("  " + line)
 
 
-def _hours(h: float) -> str:
-    return f"{h:.3g}"
+def _hours(h: float, unit: str = "") -> str:
+    if h >= 1.0:
+        return f"{h:.1f} {unit}h"
+    if h * 60 >= 1.0:
+        return f"{h * 60:.1f} {unit}min"
+    return f"{h * 3600:.0f} {unit}s"
 
 
 # --- the scheduler both executors use ---------------------------------------------------------
@@ -624,6 +628,8 @@ def schedule(
         count["n"] += 1
         progress.end(o)
         verb = {"resume": "resumed", "fresh": "ran"}.get(o.state_before, o.state_before)
+        if o.status == "lost":
+            verb = "lost"
         where = f" on {o.where}" if o.where else ""
         say(f"  [{count['n']}/{len(specs)}] {verb} {o.id}{where}: {o.status} ({o.seconds:.1f} s)")
         progress.update()
@@ -678,12 +684,15 @@ def schedule(
                     where = _lease_where(study_dir, spec.id)
                     say(f"  lost {spec.id}{where}: no heartbeat for {now - last:.0f} s, its "
                         "worker died; the next call resumes it from its checkpoint")
-                    finished(RunOutcome(spec.id, "resume", "lost", now - t, where=where.strip()))
+                    finished(RunOutcome(spec.id, "resume", "lost", now - t,
+                                        where=where.strip(" ()")))
             progress.update()
     except StudyInterrupted:
         progress.state = "interrupted"
-        for f in running:
+        for f, (spec, _, _) in running.items():
             f.cancel()
+            progress.running.pop(spec.id, None)
+            progress.interrupted.append(spec.id)
         progress.update(force=True)
         raise
     progress.state = "stopped (lost workers)" if progress.lost else "finished"

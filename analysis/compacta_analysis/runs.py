@@ -658,6 +658,7 @@ def schedule(
                     free[id(b)] -= 1
                     running[f] = (spec, b, time.monotonic())
                     progress.start(spec.id, b.name)
+                    progress.update()
             if not running:
                 break  # every slot lost
             done, _ = wait(list(running), timeout=min(heartbeat, 5.0), return_when=FIRST_COMPLETED)

@@ -4,7 +4,10 @@
 set -euo pipefail
 packages=(g++ make cmake ninja-build pkg-config libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
-          python3-numpy python3-scipy python3-matplotlib python3-vtk9)
+          python3-numpy python3-scipy python3-matplotlib python3-vtk9
+          openmpi-bin python3-mpi4py)
+# openmpi-bin and python3-mpi4py: the MPI executor of `compacta study` (docs/cluster.md) and
+# its tests; setpriv (util-linux, essential) gives study children a parent-death signal.
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -41,6 +41,14 @@ def main(argv: list[str] | None = None) -> int:
     )
     st.add_argument("--compacta", type=Path, default=None, help="compacta executable")
     st.add_argument(
+        "--only",
+        action="append",
+        default=None,
+        metavar="GLOB",
+        help="run only the runs whose id matches GLOB (repeatable), e.g. 'A_s1_*'; the "
+        "analysis uses whatever is in the folder (to split a study or to measure costs)",
+    )
+    st.add_argument(
         "--shock", type=Path, default=None, help="folder of a shock study to compare with"
     )
     st.add_argument(
@@ -90,6 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         options={"shock": args.shock, "quasistatic": args.quasistatic},
         analyse_only=args.analyse_only,
         heartbeat=args.heartbeat,
+        only=args.only,
     )
     # SIGTERM and SIGINT stop the runs, wait for them and leave (exit 128 + signal).
     runs.install_stop_handlers()

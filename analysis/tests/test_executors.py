@@ -8,6 +8,8 @@ The MPI tests need mpiexec (openmpi-bin) and mpi4py for /usr/bin/python3 (python
 installed by scripts/install-deps.sh; they are skipped, saying so, only where mpiexec is absent.
 """
 
+import fcntl
+import hashlib
 import json
 import os
 import shutil
@@ -106,14 +108,38 @@ def resumed(out: Path, run_id: str) -> bool:
     return "compacta run --resume" in (out / "logs" / f"{run_id}.log").read_text()
 
 
+def reference_study(scratch: Path) -> Path:
+    """The tiny study run locally (--jobs 2). With $COMPACTA_TEST_CACHE (the build tree, from
+    ctest) it is made once per compacta binary and analysis code and shared by the tests, which
+    ctest runs one process each; otherwise it is made in `scratch`."""
+    cache = os.environ.get("COMPACTA_TEST_CACHE")
+    if not cache:
+        out = scratch / "local"
+        rc = call(study(out, "--jobs", "2"), scratch / "local.log")
+        assert rc == 0, (scratch / "local.log").read_text()
+        return out
+    exe = Path(compacta())
+    key = hashlib.sha256(f"{exe} {exe.stat().st_mtime_ns} {exe.stat().st_size}".encode())
+    for f in sorted((Path(runs.__file__).parent).rglob("*.py")):
+        key.update(f.read_bytes())
+    out = Path(cache) / f"tiny-local-{key.hexdigest()[:16]}"
+    Path(cache).mkdir(parents=True, exist_ok=True)
+    with open(Path(cache) / "tiny-local.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # one test makes it, the others wait
+        if not (out / "summary.json").is_file():
+            for old in Path(cache).glob("tiny-local-*"):  # made by an earlier build
+                shutil.rmtree(old, ignore_errors=True)
+            rc = call(study(out, "--jobs", "2"), scratch / "local.log")
+            assert rc == 0, (scratch / "local.log").read_text()
+    return out
+
+
 class Executors(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         cls.root = Path(cls.tmp.name)
-        cls.ref = cls.root / "local"
-        rc = call(study(cls.ref, "--jobs", "2"), cls.root / "local.log")
-        assert rc == 0, (cls.root / "local.log").read_text()
+        cls.ref = reference_study(cls.root)
         cls.reference = digests(cls.ref)
         assert len(cls.reference) == 8 and all(
             d["status"] == "finished" for d in cls.reference.values()), cls.reference

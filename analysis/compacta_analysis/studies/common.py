@@ -177,6 +177,7 @@ class Context:
     analyse_only: bool = False
     mpi: Any = None  # an mpi_exec.Session on rank 0 of an MPI job: the runs go to its ranks
     heartbeat: float = runs.HEARTBEAT
+    only: list[str] | None = None  # globs of run ids: run only those (--only)
 
     def run_dir(self, run_id: str) -> Path:
         return self.out / "runs" / run_id
@@ -189,6 +190,10 @@ class Context:
             return {}
         if self.compacta is None:
             self.compacta = runs.find_compacta()
+        if self.only:
+            import fnmatch
+
+            specs = [s for s in specs if any(fnmatch.fnmatchcase(s.id, g) for g in self.only)]
         if self.mpi is not None:
             return self.mpi.run_all(self.out, specs, self.compacta, log=self.log,
                                     heartbeat=self.heartbeat)
@@ -207,6 +212,7 @@ class Context:
             self.analyse_only,
             self.mpi,
             self.heartbeat,
+            self.only,
         )
 
 

@@ -104,6 +104,38 @@ class RunnerTest(unittest.TestCase):
         order = self.log.read_text().split()[1::2]
         self.assertEqual(order, ["r3", "r2", "r1"])
 
+    def test_status_estimates_the_time_left_from_the_cost_of_the_finished_runs(self):
+        sp = specs(3)  # costs 1, 2, 3
+        run_dir = self.dir / "runs" / "r1"
+        run_dir.mkdir(parents=True)
+        (run_dir / "summary.json").write_text(json.dumps({"status": "finished",
+                                                          "wall_time_s": 36.0}))
+        progress = runs.Progress(self.dir, sp, slots=2, executor="local", say=lambda m: None)
+        n = progress.numbers()
+        self.assertEqual((n["done"], n["running"], n["left"]), (1, 0, 2))
+        self.assertAlmostEqual(n["cpu_hours_used"], 36.0 / 3600)
+        self.assertAlmostEqual(n["cpu_hours_left_estimate"], (2 + 3) * 36.0 / 3600)
+        self.assertAlmostEqual(n["wall_hours_left_estimate"], (2 + 3) * 36.0 / 3600 / 2)
+        progress.update(force=True)
+        self.assertIn("1/3 done, 0 running, 2 left", (self.dir / "status.txt").read_text())
+        self.assertEqual(json.loads((self.dir / "status.json").read_text())["left"], 2)
+
+    def test_a_locked_folder_refuses_a_second_runner(self):
+        self.dir.mkdir(parents=True)
+        with runs.StudyLock(self.dir):
+            # fcntl locks belong to the process: a second process must be refused.
+            import subprocess, sys
+            code = ("import sys; from pathlib import Path; from compacta_analysis import runs\n"
+                    "try:\n    runs.StudyLock(Path(sys.argv[1])).__enter__()\n"
+                    "except runs.StudyLocked as e:\n    print(e); sys.exit(3)\n")
+            r = subprocess.run([sys.executable, "-c", code, str(self.dir)], capture_output=True,
+                               text=True, env={**os.environ, "PYTHONPATH": str(
+                                   Path(runs.__file__).resolve().parents[1])})
+            self.assertEqual(r.returncode, 3, r.stderr)
+            self.assertIn("being run by another call", r.stdout)
+        with runs.StudyLock(self.dir):  # released: the next call may run it
+            pass
+
     def test_find_compacta_prefers_the_explicit_path(self):
         self.assertEqual(runs.find_compacta(FAKE), FAKE.resolve())
         with self.assertRaises(FileNotFoundError):

@@ -10,10 +10,13 @@ wall_time_s, summed over resumes; one core per run, solver.threads = 1). The mod
 
     cpu(kind, N, σ̃) = c_kind(σ̃) · N^p
 
-with p fitted to the runs by least squares within groups of equal kind and σ̃ (p = 2 if N
-does not vary by a factor 1.5 in any group, or --exponent): log c_shock is interpolated
-linearly in log σ̃ between the measured stresses and held constant beyond them; c_vmin and
-c_limit are the geometric means of their runs. The estimate of a study (default: the full
+with c taken from the runs of the largest N measured in each group of equal kind and σ̃ (the
+closest to the paper's sizes; geometric mean over seeds) and p fitted by least squares within
+the groups whose N spans at least a factor 4 (else p = 2: steps ∝ height, sweeps and contacts ∝
+N; or --exponent). log c_shock is interpolated linearly in log σ̃ between the measured
+stresses and held constant beyond them. Small packings (N ≲ 60) are a poor guide to the
+exponent: their cost depends more on the aspect ratio and on whether the jammed state keeps
+the solver at its sweep cap than on N. The estimate of a study (default: the full
 shock study, 620 runs) applies the model to every run of its plan; its wall time on P = nodes ×
 cores ranks is the makespan of the runs handed out most expensive first to the first free rank
 (the MPI executor: rank 0 runs too), which is at least the longest run.
@@ -33,6 +36,9 @@ from pathlib import Path
 import numpy as np
 
 from . import runs, scenario_toml
+
+
+MIN_SPAN = 4.0  # a group of runs fits the exponent if its N spans this factor
 
 
 @dataclass
@@ -85,7 +91,7 @@ def fit_exponent(data: list[Sample]) -> tuple[float | None, float | None]:
     used = []
     for g in groups.values():
         n = np.log([s.count for s in g])
-        if len(g) < 2 or n.max() - n.min() < math.log(1.5):
+        if len(g) < 2 or n.max() - n.min() < math.log(MIN_SPAN):
             continue
         y = np.log([max(s.cpu_s, 1e-6) for s in g])
         sxy += float(((n - n.mean()) * (y - y.mean())).sum())
@@ -110,11 +116,16 @@ class Model:
         fitted, self.exponent_err = fit_exponent(data)
         self.fitted = fitted
         self.p = exponent if exponent is not None else (fitted if fitted is not None else 2.0)
-        logc: dict[tuple, list[float]] = {}
+        groups: dict[tuple, list[Sample]] = {}
         for s in data:
-            logc.setdefault(_group(s), []).append(math.log(max(s.cpu_s, 1e-6)) - self.p *
-                                                  math.log(s.count))
-        self.c = {g: float(np.mean(v)) for g, v in logc.items()}
+            groups.setdefault(_group(s), []).append(s)
+        self.c, self.n_used = {}, {}
+        for g, runs_ in groups.items():
+            n_max = max(r.count for r in runs_)
+            big = [r for r in runs_ if r.count == n_max]
+            self.c[g] = float(np.mean([math.log(max(r.cpu_s, 1e-6)) - self.p * math.log(n_max)
+                                       for r in big]))
+            self.n_used[g] = n_max
         shock = sorted((g[1], v) for g, v in self.c.items() if g[0] == "shock")
         self.shock_x = np.array([x for x, _ in shock])
         self.shock_y = np.array([y for _, y in shock])
@@ -172,12 +183,14 @@ def main(args) -> str:
     ns = sorted({s.count for s in data})
     if model.fitted is not None:
         lines.append(f"exponent p (cpu ∝ N^p): fitted {model.fitted:.2f} ± {model.exponent_err:.2f} "
-                     f"over N = {ns[0]}…{ns[-1]}" + ("" if args.exponent is None
+                     f"over the kinds and stresses measured at N spanning ≥ {MIN_SPAN:g}×"
+                     + ("" if args.exponent is None
                                                     else f"; used {args.exponent:g} (--exponent)"))
     else:
-        lines.append(f"exponent p: {model.p:g} (assumed; N = {ns[0]}…{ns[-1]} does not vary "
-                     "within a group of kind and σ̃)")
-    lines += ["", "Measured CPU-seconds per run (mean) and the model's c = cpu / N^p:", "",
+        lines.append(f"exponent p: {model.p:g} (assumed; N = {ns[0]}…{ns[-1]} does not span "
+                     f"{MIN_SPAN:g}× within a group of kind and σ̃)")
+    lines += ["", "Measured CPU-seconds per run (mean over seeds); c = cpu / N^p is taken from the "
+              "largest N of each kind and σ̃:", "",
               "| kind | σ̃ | N | runs | CPU-s (mean) | c |", "| --- | --- | --- | --- | --- | --- |"]
     table: dict[tuple, list[Sample]] = {}
     for s in data:

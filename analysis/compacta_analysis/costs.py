@@ -5,13 +5,15 @@ the wall time a study would take on P cores with the executors' most-expensive-f
         [--study shock] [--nodes 1 4 16] [--cores 64] [--exponent P]
 
 Each finished run of the folders gives (kind, N, σ̃, CPU-seconds): kind is vmin, limit (the
-σ̃ → ∞ run, cohesion < 1) or shock; CPU-seconds are compacta's own time (summary.json
-wall_time_s, summed over resumes; one core per run, solver.threads = 1). The model is
+σ̃ → ∞ run, cohesion < 1) or shock; CPU-seconds are user + system time of compacta, summed over its attempts (the "# cpu" lines
+that the executors write into logs/<id>.log), or, for runs without them, compacta's wall time
+(summary.json wall_time_s, summed over resumes), which on a loaded machine is larger. One core
+per run (solver.threads = 1). The model is
 
     cpu(kind, N, σ̃) = c_kind(σ̃) · N^p
 
-with c taken from the runs of the largest N measured in each group of equal kind and σ̃ (the
-closest to the paper's sizes; geometric mean over seeds) and p fitted by least squares within
+with c taken from the runs of the largest N measured for each kind (the closest to the paper's
+sizes; for shocks the largest N with two stresses or more; geometric mean over seeds) and p fitted by least squares within
 the groups whose N spans at least a factor 4 (else p = 2: steps ∝ height, sweeps and contacts ∝
 N; or --exponent). log c_shock is interpolated linearly in log σ̃ between the measured
 stresses and held constant beyond them. Small packings (N ≲ 60) are a poor guide to the
@@ -49,6 +51,7 @@ class Sample:
     cpu_s: float
     status: str
     run: str
+    measured: str = "cpu"  # cpu: user + system from the log; wall: compacta's wall time
 
 
 def classify(scenario: dict) -> tuple[str, float]:
@@ -72,8 +75,11 @@ def samples(folders: list[Path]) -> list[Sample]:
                 continue
             summary = json.loads((run_dir / "summary.json").read_text())
             kind, sigma = classify(scenario_toml.parse(sc.read_text()))
+            cpu = runs.attempts_cpu_seconds(Path(folder) / "logs" / f"{sc.stem}.log")
+            measured = "cpu" if cpu is not None else "wall"
             out.append(Sample(kind, int(summary["particles"]), sigma,
-                              float(summary["wall_time_s"]), status, f"{folder}/{sc.stem}"))
+                              cpu if cpu is not None else float(summary["wall_time_s"]), status,
+                              f"{folder}/{sc.stem}", measured))
     return out
 
 
@@ -119,8 +125,22 @@ class Model:
         groups: dict[tuple, list[Sample]] = {}
         for s in data:
             groups.setdefault(_group(s), []).append(s)
+        # Calibrated on the largest N measured for each kind (the closest to the paper's sizes),
+        # if that N has runs at two stresses or more (shock); else on every N.
+        n_top: dict[str, int] = {}
+        for kind in {s.kind for s in data}:
+            counts = sorted({s.count for s in data if s.kind == kind}, reverse=True)
+            for n in counts:
+                stresses = {_group(s)[1] for s in data if s.kind == kind and s.count == n}
+                if kind != "shock" or len(stresses) >= 2:
+                    n_top[kind] = n
+                    break
         self.c, self.n_used = {}, {}
         for g, runs_ in groups.items():
+            if g[0] in n_top:
+                runs_ = [r for r in runs_ if r.count == n_top[g[0]]]
+                if not runs_:
+                    continue
             n_max = max(r.count for r in runs_)
             big = [r for r in runs_ if r.count == n_max]
             self.c[g] = float(np.mean([math.log(max(r.cpu_s, 1e-6)) - self.p * math.log(n_max)
@@ -189,8 +209,12 @@ def main(args) -> str:
     else:
         lines.append(f"exponent p: {model.p:g} (assumed; N = {ns[0]}…{ns[-1]} does not span "
                      f"{MIN_SPAN:g}× within a group of kind and σ̃)")
-    lines += ["", "Measured CPU-seconds per run (mean over seeds); c = cpu / N^p is taken from the "
-              "largest N of each kind and σ̃:", "",
+    wall = sum(1 for x in data if x.measured == "wall")
+    if wall:
+        lines += ["", f"{wall} of {len(data)} runs have no CPU time in their logs: their wall "
+                  "time is used (larger than the CPU time on a loaded machine)."]
+    lines += ["", "Measured CPU-seconds per run (mean over seeds); the model's c = cpu / N^p is "
+              "taken from the largest N of each kind (marked *):", "",
               "| kind | σ̃ | N | runs | CPU-s (mean) | c |", "| --- | --- | --- | --- | --- | --- |"]
     table: dict[tuple, list[Sample]] = {}
     for s in data:
@@ -198,7 +222,9 @@ def main(args) -> str:
     for (kind, lg, n), g in sorted(table.items()):
         cpu = float(np.mean([s.cpu_s for s in g]))
         sig = f"10^{lg:+.2f}" if kind == "shock" else "–"
-        lines.append(f"| {kind} | {sig} | {n} | {len(g)} | {cpu:.3g} | {cpu / n ** model.p:.3g} |")
+        used = "*" if model.n_used.get(_group(g[0])) == n else ""
+        lines.append(f"| {kind} | {sig} | {n} | {len(g)} | {cpu:.3g} | "
+                     f"{cpu / n ** model.p:.3g}{used} |")
     plan = plan_costs(args.study, model)
     total = sum(c for *_, c in plan)
     longest = max(plan, key=lambda r: r[-1])

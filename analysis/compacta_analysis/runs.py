@@ -252,7 +252,12 @@ def _call(cmd: list[str], out, timeout: float | None, lease: "_Lease | None" = N
         lease.child(proc.pid)
     try:
         try:
-            return proc.wait(timeout=timeout)
+            _wait_exited(proc, timeout)
+            cpu = _cpu_seconds(proc.pid)
+            rc = proc.wait()
+            if cpu is not None:
+                out.write(f"\n# cpu {cpu:.3f} s (user + system of this attempt, rc {rc})\n")
+            return rc
         except subprocess.TimeoutExpired:
             proc.kill()  # our own child, by its handle
             proc.wait()
@@ -269,6 +274,41 @@ def _call(cmd: list[str], out, timeout: float | None, lease: "_Lease | None" = N
             lease.child(None)
         with _children_lock:
             _children.discard(proc)
+
+
+def _wait_exited(proc: subprocess.Popen, timeout: float | None) -> None:
+    """Waits until the child has exited without reaping it (its CPU time stays readable)."""
+    flags = os.WEXITED | os.WNOWAIT
+    if timeout is None:
+        os.waitid(os.P_PID, proc.pid, flags)
+        return
+    end = time.monotonic() + timeout
+    while os.waitid(os.P_PID, proc.pid, flags | os.WNOHANG) is None:
+        if time.monotonic() > end:
+            raise subprocess.TimeoutExpired(proc.args, timeout)
+        time.sleep(0.05)
+
+
+def _cpu_seconds(pid: int) -> float | None:
+    """User + system CPU seconds of an exited, not yet reaped child (Linux /proc)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def attempts_cpu_seconds(log: Path) -> float | None:
+    """CPU seconds of every attempt of a run from its log ("# cpu" lines), or None when an
+    attempt has none (run by an older version, or killed)."""
+    try:
+        text = Path(log).read_text(errors="replace")
+    except OSError:
+        return None
+    starts = sum(1 for line in text.splitlines() if line.startswith("# ") and ": compacta run" in line)
+    cpu = [float(line.split()[2]) for line in text.splitlines() if line.startswith("# cpu ")]
+    return sum(cpu) if cpu and len(cpu) == starts else None
 
 
 def _wait_hard(proc: subprocess.Popen, grace: float = 30.0) -> None:
@@ -452,7 +492,13 @@ class StudyLock:
 
 
 def _run_cpu_seconds(run_dir: Path) -> float:
-    """compacta's own time for a finished run (summed over its resumes; one core per run)."""
+    """CPU seconds of a finished run: from its log's "# cpu" lines when every attempt has one,
+    else compacta's own wall time (summary.json, summed over resumes; one core per run, more
+    than the CPU time on a loaded machine)."""
+    run_dir = Path(run_dir)
+    cpu = attempts_cpu_seconds(run_dir.parent.parent / "logs" / f"{run_dir.name}.log")
+    if cpu is not None:
+        return cpu
     try:
         return float(json.loads((Path(run_dir) / "summary.json").read_text())["wall_time_s"])
     except (OSError, ValueError, KeyError, TypeError):

@@ -14,8 +14,9 @@ per run (solver.threads = 1). The model is
 
 with c taken from the runs of the largest N measured for each kind (the closest to the paper's
 sizes; for shocks the largest N with two stresses or more; geometric mean over seeds) and p fitted by least squares within
-the groups whose N spans at least a factor 4 (else p = 2: steps ∝ height, sweeps and contacts ∝
-N; or --exponent). log c_shock is interpolated linearly in log σ̃ between the measured
+groups of equal kind and σ̃: on the runs of N ≥ 200 where their N spans 2× (small packings have
+a fixed cost that flattens the law), else on all runs where N spans 4×, else p = 2 (steps ∝
+height, sweeps and contacts ∝ N); or --exponent. log c_shock is interpolated linearly in log σ̃ between the measured
 stresses and held constant beyond them. Small packings (N ≲ 60) are a poor guide to the
 exponent: their cost depends more on the aspect ratio and on whether the jammed state keeps
 the solver at its sweep cap than on N. The estimate of a study (default: the full
@@ -41,6 +42,7 @@ from . import runs, scenario_toml
 
 
 MIN_SPAN = 4.0  # a group of runs fits the exponent if its N spans this factor
+N_LARGE = 200  # runs this large fit the exponent on their own if they span 2×
 
 
 @dataclass
@@ -87,8 +89,25 @@ def _group(s: Sample) -> tuple[str, float]:
     return (s.kind, round(math.log10(s.sigma), 2) if s.kind == "shock" else 0.0)
 
 
-def fit_exponent(data: list[Sample]) -> tuple[float | None, float | None]:
-    """p and its standard error from log cpu = a_group + p log N, or (None, None)."""
+def fit_exponent(data: list[Sample]) -> tuple[float | None, float | None, str]:
+    """p, its standard error and the runs it rests on: first from the runs of N ≥ N_LARGE whose
+    N spans 2× within a group (the small packings carry a fixed cost that flattens the law),
+    else from all runs spanning MIN_SPAN×; (None, None, why) if neither exists."""
+    large = [s for s in data if s.count >= N_LARGE]
+    p, err = _fit(large, 2.0)
+    if p is not None:
+        return p, err, f"runs of N ≥ {N_LARGE} spanning ≥ 2× ({_sizes(large)})"
+    p, err = _fit(data, MIN_SPAN)
+    if p is not None:
+        return p, err, f"runs spanning ≥ {MIN_SPAN:g}× ({_sizes(data)})"
+    return None, None, f"no kind and σ̃ measured at N spanning {MIN_SPAN:g}× ({_sizes(data)})"
+
+
+def _sizes(data: list[Sample]) -> str:
+    return "N = " + ", ".join(str(n) for n in sorted({s.count for s in data}))
+
+
+def _fit(data: list[Sample], span: float) -> tuple[float | None, float | None]:
     groups: dict[tuple, list[Sample]] = {}
     for s in data:
         groups.setdefault(_group(s), []).append(s)
@@ -97,7 +116,7 @@ def fit_exponent(data: list[Sample]) -> tuple[float | None, float | None]:
     used = []
     for g in groups.values():
         n = np.log([s.count for s in g])
-        if len(g) < 2 or n.max() - n.min() < math.log(MIN_SPAN):
+        if len(g) < 2 or n.max() - n.min() < math.log(span) - 1e-9:
             continue
         y = np.log([max(s.cpu_s, 1e-6) for s in g])
         sxy += float(((n - n.mean()) * (y - y.mean())).sum())
@@ -112,14 +131,14 @@ def fit_exponent(data: list[Sample]) -> tuple[float | None, float | None]:
         resid += list(y - a - p * n)
         dof += len(n)
     dof -= 1
-    err = math.sqrt(sum(r * r for r in resid) / max(dof, 1) / sxx)
+    err = math.sqrt(sum(r * r for r in resid) / dof / sxx) if dof > 0 else math.nan
     return p, err
 
 
 class Model:
     def __init__(self, data: list[Sample], exponent: float | None = None):
         self.data = data
-        fitted, self.exponent_err = fit_exponent(data)
+        fitted, self.exponent_err, self.exponent_from = fit_exponent(data)
         self.fitted = fitted
         self.p = exponent if exponent is not None else (fitted if fitted is not None else 2.0)
         groups: dict[tuple, list[Sample]] = {}
@@ -202,13 +221,12 @@ def main(args) -> str:
              ""]
     ns = sorted({s.count for s in data})
     if model.fitted is not None:
-        lines.append(f"exponent p (cpu ∝ N^p): fitted {model.fitted:.2f} ± {model.exponent_err:.2f} "
-                     f"over the kinds and stresses measured at N spanning ≥ {MIN_SPAN:g}×"
-                     + ("" if args.exponent is None
-                                                    else f"; used {args.exponent:g} (--exponent)"))
+        err = "" if math.isnan(model.exponent_err) else f" ± {model.exponent_err:.2f}"
+        lines.append(f"exponent p (cpu ∝ N^p): fitted {model.fitted:.2f}{err} from the "
+                     f"{model.exponent_from}" + ("" if args.exponent is None
+                                                else f"; used {args.exponent:g} (--exponent)"))
     else:
-        lines.append(f"exponent p: {model.p:g} (assumed; N = {ns[0]}…{ns[-1]} does not span "
-                     f"{MIN_SPAN:g}× within a group of kind and σ̃)")
+        lines.append(f"exponent p: {model.p:g} (assumed: {model.exponent_from})")
     wall = sum(1 for x in data if x.measured == "wall")
     if wall:
         lines += ["", f"{wall} of {len(data)} runs have no CPU time in their logs: their wall "

@@ -63,7 +63,11 @@ int main(int argc, char** argv) {
   // Everything after `study` goes to the analysis package unchanged and in order (a
   // positional option here would take the name and reorder it behind the flags).
   study->prefix_command();
-  study->footer("usage: compacta study NAME --out DIR [--quick] [--jobs N] [--analyse-only]");
+  study->footer(
+      "usage: compacta study NAME --out DIR [--quick] [--jobs N] [--executor local|mpi] "
+      "[--only GLOB] [--analyse-only]\n  on MPI: mpiexec --enable-recovery -n P compacta study "
+      "NAME "
+      "--executor mpi --out DIR (docs/cluster.md)");
 
   std::string check_path;
   auto* check = app.add_subcommand("check", "validate a scenario without running it");

@@ -577,7 +577,8 @@ class Progress:
             "elapsed_s": now - self.t0,
             "started": time.ctime(self.started_at),
             "updated": time.ctime(),
-            "running_runs": {i: {"where": w, "seconds": now - t}
+            "running_runs": {i: {"where": _lease_where(self.dir, i).strip(" ()") or w,
+                                 "seconds": now - t}
                              for i, (t, w) in sorted(self.running.items())},
         }
 

@@ -187,11 +187,14 @@ def stopping() -> bool:
 
 
 def _stop_children(sig: int = signal.SIGTERM) -> None:
-    """Sends sig to every running compacta child of this process (by its handle)."""
+    """Sends sig to every running compacta child of this process. A child stays in _children
+    until it has exited and before it is reaped (_call), so its pid cannot have been reused;
+    this never reaps (Popen.send_signal would poll, and steal the exit from the waiting
+    thread)."""
     with _children_lock:
         for proc in list(_children):
             try:
-                proc.send_signal(sig)  # polls first: a child already reaped is left alone
+                os.kill(proc.pid, sig)
             except OSError:
                 pass
 
@@ -254,6 +257,8 @@ def _call(cmd: list[str], out, timeout: float | None, lease: "_Lease | None" = N
         try:
             _wait_exited(proc, timeout)
             cpu = _cpu_seconds(proc.pid)
+            with _children_lock:  # exited, not yet reaped: no more signals to it, then reap
+                _children.discard(proc)
             rc = proc.wait()
             if cpu is not None:
                 out.write(f"\n# cpu {cpu:.3f} s (user + system of this attempt, rc {rc})\n")
@@ -280,10 +285,18 @@ def _wait_exited(proc: subprocess.Popen, timeout: float | None) -> None:
     """Waits until the child has exited without reaping it (its CPU time stays readable)."""
     flags = os.WEXITED | os.WNOWAIT
     if timeout is None:
-        os.waitid(os.P_PID, proc.pid, flags)
+        try:
+            os.waitid(os.P_PID, proc.pid, flags)
+        except ChildProcessError:  # already reaped (Popen.terminate polls)
+            pass
         return
     end = time.monotonic() + timeout
-    while os.waitid(os.P_PID, proc.pid, flags | os.WNOHANG) is None:
+    while True:
+        try:
+            if os.waitid(os.P_PID, proc.pid, flags | os.WNOHANG) is not None:
+                return
+        except ChildProcessError:
+            return
         if time.monotonic() > end:
             raise subprocess.TimeoutExpired(proc.args, timeout)
         time.sleep(0.05)

@@ -213,6 +213,9 @@ class Executors(unittest.TestCase):
         self.assertEqual(proc.wait(timeout=TIMEOUT), 128 + signal.SIGTERM, log.read_text())
         for lease in running:
             self.assertFalse(alive(lease["compacta_pid"]), f"{lease['run']} still running")
+            # The thread that waited for it saw it stop (and logged its CPU time).
+            self.assertIn("# stopped by signal 15", (out / "logs" / f"{lease['run']}.log")
+                          .read_text())
         self.assertEqual(list((out / "leases").glob("*.json")), [])
         self.assertEqual(status(out)["state"], "interrupted")
         if MPIEXEC is None:

@@ -25,7 +25,9 @@ from compacta_analysis import runs
 PYTHON = "/usr/bin/python3"
 MPIEXEC = shutil.which("mpiexec")
 # OpenMPI refuses root without these (CI runs as root); --oversubscribe: more ranks than cores.
-MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"}
+# In containers (CI) the shared-memory transport's cross-memory attach may be forbidden: copy.
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
 TIMEOUT = 300  # seconds any one study call may take here (the tiny study needs ~10 CPU-s)
 
 

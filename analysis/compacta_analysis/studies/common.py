@@ -175,6 +175,9 @@ class Context:
     options: dict[str, Any] = field(default_factory=dict)
     log: Any = None
     analyse_only: bool = False
+    mpi: Any = None  # an mpi_exec.Session on rank 0 of an MPI job: the runs go to its ranks
+    heartbeat: float = runs.HEARTBEAT
+    only: list[str] | None = None  # globs of run ids: run only those (--only)
 
     def run_dir(self, run_id: str) -> Path:
         return self.out / "runs" / run_id
@@ -187,7 +190,15 @@ class Context:
             return {}
         if self.compacta is None:
             self.compacta = runs.find_compacta()
-        return runs.run_all(self.out, specs, self.compacta, self.jobs, log=self.log)
+        if self.only:
+            import fnmatch
+
+            specs = [s for s in specs if any(fnmatch.fnmatchcase(s.id, g) for g in self.only)]
+        if self.mpi is not None:
+            return self.mpi.run_all(self.out, specs, self.compacta, log=self.log,
+                                    heartbeat=self.heartbeat)
+        return runs.run_all(self.out, specs, self.compacta, self.jobs, log=self.log,
+                            heartbeat=self.heartbeat)
 
     def sub(self, name: str, **options) -> "Context":
         """A context for another study in DIR/<name> (for studies that need another's data)."""
@@ -199,6 +210,9 @@ class Context:
             {**self.options, **options},
             self.log,
             self.analyse_only,
+            self.mpi,
+            self.heartbeat,
+            self.only,
         )
 
 

@@ -54,7 +54,7 @@ bool rest_after_step(RestRule rule, const RestBounds& b, const RestSample& x, Re
   const double w = static_cast<double>(st.window_steps);
   const double speed = std::abs(x.piston_y - st.window_y0) / (w * b.time_step);
   st.window_steps = 0;
-  return speed < b.velocity && st.window_kinetic / w < b.kinetic && balanced(st.window_stress / w);
+  return speed < b.velocity && balanced(st.window_stress / w);
 }
 
 }  // namespace compacta

@@ -39,7 +39,7 @@ const char* const kSeriesHeader =
     "sigma_kinetic_yy,sigma_piston,sigma_tilde_x,sigma_tilde_y,nu,volume_excess,z,"
     "z_no_rattlers,contacts,closed,necks,necks_formed,necks_broken,kinetic_energy,piston_work,"
     "gravity_work,dissipated_energy,sweeps,residual,steps_at_cap,piston_kinetic_energy,drive_work,"
-    "piston_gravity_work,piston_impact_loss\n";
+    "piston_gravity_work,piston_impact_loss,law_residual_max,law_residual_mean\n";
 const char* const kProfilesHeader = "time,bin,y,nu,vy\n";
 const char* const kLevelsHeader =
     "level,sigma_tilde,time,nu,volume_excess,sigma_tilde_x,sigma_tilde_y,sigma_tilde_piston,z,"
@@ -91,7 +91,7 @@ void OutputFiles::write_series(const SeriesRow& r) {
       series_,
       "%.17g,%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
       "%.17g,%.17g,%.17g,%.17g,%u,%u,%u,%llu,%llu,%.17g,%.17g,%.17g,%.17g,%d,%.6g,%llu,%.17g,"
-      "%.17g,%.17g,%.17g\n",
+      "%.17g,%.17g,%.17g,%.6g,%.6g\n",
       m.time, static_cast<unsigned long long>(r.step), m.piston_y, m.piston_vy, r.applied_stress,
       r.applied_stress * k, m.sigma_xx, m.sigma_yy, m.sigma_xy, m.sigma_kinetic_yy, m.sigma_piston,
       m.sigma_xx * k, m.sigma_yy * k, m.nu, m.volume_excess, m.z, m.z_no_rattlers, m.contacts,
@@ -99,7 +99,8 @@ void OutputFiles::write_series(const SeriesRow& r) {
       static_cast<unsigned long long>(r.run.necks_broken), m.kinetic_energy, r.piston_work,
       r.gravity_work, r.dissipated, r.last.sweeps, r.last.residual,
       static_cast<unsigned long long>(r.run.steps_at_cap), r.piston_kinetic, r.drive_work,
-      r.piston_gravity_work, r.piston_impact_loss);
+      r.piston_gravity_work, r.piston_impact_loss, r.last.law_residual_max,
+      r.last.law_residual_mean);
 }
 
 void OutputFiles::write_profile(const World& world, const scenes::CompactionBox& box, int bins) {

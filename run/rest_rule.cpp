@@ -54,6 +54,10 @@ bool rest_after_step(RestRule rule, const RestBounds& b, const RestSample& x, Re
   const double w = static_cast<double>(st.window_steps);
   const double speed = std::abs(x.piston_y - st.window_y0) / (w * b.time_step);
   st.window_steps = 0;
+  st.last_speed = speed;
+  st.last_kinetic = st.window_kinetic / w;
+  st.last_stress = st.window_stress / w;
+  ++st.windows;
   return speed < b.velocity && balanced(st.window_stress / w);
 }
 

@@ -24,6 +24,9 @@ struct RestState {
   double window_y0 = 0.0;          // settled: piston height at the window's start
   double window_kinetic = 0.0;     // settled: sums over the window (kinetic: reported only)
   double window_stress = 0.0;
+  // settled: the last complete window's means (reported in summary.json, "rest_window").
+  double last_speed = 0.0, last_kinetic = 0.0, last_stress = 0.0;
+  std::uint64_t windows = 0;  // complete windows so far
 };
 
 // The bounds of the rule in the run's units.

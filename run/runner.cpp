@@ -516,6 +516,10 @@ void Run::write_summary(const char* status) {
   j["steps_at_sweep_cap"] = r.steps_at_cap;
   j["mean_sweeps"] = r.steps ? static_cast<double>(r.sweeps) / static_cast<double>(r.steps) : 0.0;
   j["max_sweeps_in_a_step"] = r.max_sweeps_in_a_step;
+  // The contact-law residual relative to the mean force (docs/physics.md M11b).
+  j["law_residual"] = {
+      {"max", r.max_law_residual},
+      {"mean", r.steps ? r.sum_law_residual_mean / static_cast<double>(r.steps) : 0.0}};
   j["wall_time_s"] =
       st_.wall_seconds +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -535,6 +539,17 @@ void Run::write_summary(const char* status) {
   f["piston_balance"] =
       piston_load() > 0 ? nlohmann::ordered_json(m.sigma_piston / piston_load()) : nullptr;
   f["last_step_converged"] = world_->last_step().converged;
+  // The settled rest rule's last window (docs/formats.md): its mean piston speed, kinetic
+  // energy per particle and piston stress over the load. The instantaneous balance above
+  // jitters with the solver's tolerance; these means are what the rule tested.
+  if (st_.rest.windows > 0) {
+    f["rest_window"] = {{"piston_speed", st_.rest.last_speed},
+                        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
+                        {"piston_balance", piston_load() > 0
+                                               ? nlohmann::ordered_json(st_.rest.last_stress /
+                                                                        piston_load())
+                                               : nullptr}};
+  }
   f["z"] = m.z;
   f["z_no_rattlers"] = m.z_no_rattlers;
   f["necks"] = m.necks;

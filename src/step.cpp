@@ -68,6 +68,8 @@ StepStats World::step() {
   run_.sweeps += static_cast<std::uint64_t>(solve.sweeps);
   run_.max_sweeps_in_a_step = std::max(run_.max_sweeps_in_a_step, solve.sweeps);
   run_.max_residual = std::max(run_.max_residual, solve.residual);
+  run_.max_law_residual = std::max(run_.max_law_residual, solve.law_residual_max);
+  run_.sum_law_residual_mean += solve.law_residual_mean;
   run_.necks_formed += formed;
   run_.necks_broken += broken.broken;
   last_ = s;

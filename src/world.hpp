@@ -38,6 +38,10 @@ struct RunStats {
   std::uint64_t sweeps = 0;
   int max_sweeps_in_a_step = 0;
   double max_residual = 0.0;
+  // Contact-law residual (StepStats): the worst step's worst row, and the sum over the steps of
+  // the mean over the rows (divide by steps for the run's mean).
+  double max_law_residual = 0.0;
+  double sum_law_residual_mean = 0.0;
   std::uint64_t necks_formed = 0;
   std::uint64_t necks_broken = 0;
 };

@@ -92,11 +92,36 @@ RunOptions quiet_options(const fs::path& dir) {
   return o;
 }
 
+// The settled rule (window means) ends a shock no later than the per-step rule, at the same
+// solid fraction to 10⁻³, with the particles carrying the load to 5 % on the window's mean. (At
+// N = 400 and ε = 10⁻³ the per-step rule never ended the run, docs/formats.md; this small case
+// comes to rest under both.)
+TEST(Runner, SettledRuleEndsAShockNoLaterThanTheStrictRuleAtTheSameSolidFraction) {
+  Scenario s = small_scenario(ProtocolKind::shock);
+  s.solver.tolerance = 1e-3;
+  s.output.png = false;
+  s.protocol.rest_rule = RestRule::strict;
+  const fs::path strict_dir = fresh_dir("loose_strict");
+  ASSERT_EQ(run_scenario(s, quiet_options(strict_dir)), kRunOk);
+  const auto js = read_json(strict_dir / "summary.json");
+  s.protocol.rest_rule = RestRule::settled;
+  const fs::path settled_dir = fresh_dir("loose_settled");
+  ASSERT_EQ(run_scenario(s, quiet_options(settled_dir)), kRunOk);
+  const auto j = read_json(settled_dir / "summary.json");
+  EXPECT_EQ(j["status"], "finished");
+  EXPECT_LE(j["time"].get<double>(), js["time"].get<double>());
+  EXPECT_NEAR(j["final"]["nu"].get<double>(), js["final"]["nu"].get<double>(), 1e-3);
+  EXPECT_NEAR(j["final"]["rest_window"]["piston_balance"].get<double>(), 1.0, 0.05);
+}
+
 TEST(Runner, ShockRunComesToRestUnderThePistonStressAndWritesEveryOutput) {
   const fs::path dir = fresh_dir("shock");
   Scenario s = small_scenario(ProtocolKind::shock);
   s.solver.tolerance = 1e-8;
   s.solver.max_sweeps = 2000;
+  // The per-step rule: the statics below hold to 1e-4 only when every step of the window is
+  // still (the settled rule ends on window means, 0.1 % off here).
+  s.protocol.rest_rule = RestRule::strict;
   ASSERT_EQ(run_scenario(s, quiet_options(dir)), kRunOk);
   for (const char* f : {"scenario.toml", "series.csv", "profiles.csv", "summary.json",
                         "particles.pvd", "contacts.pvd", "checkpoint.bin", "initial.png",

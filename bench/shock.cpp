@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "bench_args.hpp"
 #include "measure.hpp"
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
   bs.time_step = args.real("--dt", bs.time_step);
   bs.friction = args.real("--mu", bs.friction);
   bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
+  if (const char* r = args.find("--rest-rule")) {
+    bs.rest_rule = std::string(r) == "strict" ? RestRule::strict : RestRule::settled;
+  }
   const int max_steps = args.integer("--max-steps", 200000);
   // --series FILE: one row per step: t, piston y and v_y, kinetic energy per disk, sweeps.
   const char* series_path = args.find("--series");

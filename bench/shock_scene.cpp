@@ -19,6 +19,7 @@ Scenario shock_scenario(const ShockBenchSettings& s) {
   sc.piston.mass_ratio = s.piston_ratio;
   sc.protocol.kind = ProtocolKind::shock;
   sc.protocol.stress = s.stress_tilde;
+  sc.protocol.rest_rule = s.rest_rule;
   sc.solver = s.solver;
   sc.output.png = false;
   sc.output.checkpoint_steps = 0;

@@ -23,10 +23,11 @@ struct ShockBenchSettings {
   double period_x = 80.0;      // L_x = 40 d [length] (r = 1), as the LAMMPS peer
   double piston_ratio = 0.02;  // M_p / total particle mass: 20 grain masses, as the LAMMPS peer
   std::uint64_t seed = 12345;
-  double time_step = 5e-3;                    // Δt [time]
+  double time_step = Scenario{}.time_step;    // Δt [time], the scenario default
   double friction = 0.3;                      // μ [1]
   double rolling_friction = 0.1;              // μ_r [1]
   SolverSettings solver = Scenario{}.solver;  // the scenario defaults
+  RestRule rest_rule = ProtocolSpec{}.rest_rule;
 };
 
 // The scenario (examples/shock.toml style) of these settings; outputs kept minimal.

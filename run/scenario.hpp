@@ -97,9 +97,11 @@ struct Scenario {
   BoxSpec box{};
   PistonSpec piston{};
   ProtocolSpec protocol{};
-  double time_step = 5e-3;  // Δt [time]
+  // Δt [time] and the solver: ε = 10⁻³ and Δt = 10⁻² give the ensemble-mean ν of ε = 10⁻⁵,
+  // Δt = 5·10⁻³ within its standard error (docs/performance.md, "Converged defaults").
+  double time_step = 1e-2;
   // The solver; solver.seed 0 takes the scenario's seed.
-  SolverSettings solver{.tolerance = 1e-4, .max_sweeps = 1000, .seed = 0};
+  SolverSettings solver{.tolerance = 1e-3, .max_sweeps = 1000, .seed = 0};
   // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
   // = solver_alert_distance × r) [r]
   double solver_alert_distance = 0.1;

@@ -143,6 +143,12 @@ void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F 
       prefix + ".rolling_friction", "1",
       "rolling friction coefficient mu_r (threshold mu_r rbar (R_n + F_c))",
       [=](Scenario& s) -> double& { return ref(s).rolling_friction; }, 0.0, 1e4));
+  keys.push_back(choice<RollingLaw>(
+      prefix + ".rolling_law",
+      "normal force of the rolling threshold: load mu_r rbar (R_n + F_c), neck mu_r rbar "
+      "min(R_n + F_c, F_c) on necked contacts only",
+      [=](Scenario& s) -> RollingLaw& { return ref(s).rolling_law; },
+      {{"load", RollingLaw::load}, {"neck", RollingLaw::neck}}));
   keys.push_back(real(prefix + ".cohesion_force", "force",
                       prefix == "particles"
                           ? "neck strength F_c (> 0: also the unit of sigma~ = sigma r / F_c)"

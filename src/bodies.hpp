@@ -73,7 +73,7 @@ struct BodyPose {
   double angle = 0.0;
 };
 
-// Cold bookkeeping: what the sweep never reads (104 bytes, the small fields together).
+// Cold bookkeeping: what the sweep never reads (112 bytes, the small fields together).
 struct BodyInfo {
   BodyKind kind = BodyKind::disk;
   bool feels_gravity = true;
@@ -85,7 +85,7 @@ struct BodyInfo {
   Vec2 force{};          // constant external force besides gravity [force]
   double torque = 0.0;   // constant external torque [force·length]
 };
-static_assert(sizeof(BodyInfo) == 104);
+static_assert(sizeof(BodyInfo) == 112);
 
 struct Bodies {
   std::vector<BodyVelocity> velocity;

@@ -62,7 +62,8 @@ void finish_row(const Material& m, bool neck, double dt, ContactRow& row, Contac
   row.un_target = -info.gap / dt;
   row.cohesion_impulse = neck ? m.cohesion_force * dt : 0.0;
   row.mu = m.friction;
-  row.roll_arm = m.rolling_friction * rolling_radius(row);
+  const double arm = m.rolling_friction * rolling_radius(row);
+  row.roll_arm = m.rolling_law == RollingLaw::neck ? -arm : arm;
 }
 
 bool before(std::uint32_t ai, std::uint32_t aj, std::uint32_t bi, std::uint32_t bj) {

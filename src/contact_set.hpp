@@ -26,7 +26,9 @@ struct ContactRow {
   double un_target = 0.0;               // −h/Δt: the normal velocity that closes the gap exactly
   double cohesion_impulse = 0;          // F_c Δt if the pair has a neck, else 0
   double mu = 0.0;                      // μ
-  double roll_arm = 0.0;                // μ_r r̄ [length]
+  // μ_r r̄ [length] under RollingLaw::load; −μ_r r̄ under RollingLaw::neck, whose bound is
+  // |roll_arm| min(P̂_n, F_c Δt) (rolling_bound in solver_kernel.hpp, M8b)
+  double roll_arm = 0.0;
   double pn = 0.0, pt = 0.0, pr = 0.0;  // impulses Δt (R_n, R_t, T_r)
   std::uint8_t state = kOpen;
 };

@@ -9,13 +9,22 @@
 
 namespace compacta {
 
+// Which normal force bounds the rolling torque of a contact (docs/physics.md, M8, M8b).
+enum class RollingLaw : std::uint8_t {
+  load,  // |T_r| ≤ μ_r r̄ R̂_n, R̂_n = R_n + F_c: resistance in proportion to the load (M8)
+  // |T_r| ≤ μ_r r̄ min(R̂_n, F_c) on necked contacts, 0 on the others: the bending strength of
+  // the neck, which saturates at μ_r r̄ F_c however hard the contact is pressed (M8b)
+  neck,
+};
+
 // Contact law parameters of one pair of surfaces (PHYSICS.md §4).
 struct Material {
   double friction = 0.0;          // μ, Coulomb friction coefficient [1]
-  double rolling_friction = 0.0;  // μ_r, rolling friction coefficient [1]; threshold μ_r r̄ R̂_n
+  double rolling_friction = 0.0;  // μ_r, rolling friction coefficient [1]; threshold (M8)/(M8b)
   double torsion_friction = 0.0;  // μ_o, torsion friction coefficient [1] (3D only)
   double cohesion_force = 0.0;    // F_c, tensile strength of a neck [force]; 0 = no cohesion
   double cohesion_range = 1e-3;   // d_c, gap at which a neck breaks [length]
+  RollingLaw rolling_law = RollingLaw::load;  // the normal force in the rolling threshold
 };
 
 // When a pair acquires the neck that carries F_c (PHYSICS.md §4, [choice]).

@@ -163,7 +163,7 @@ bool Anderson::mix(std::span<SolverRow> rows, std::span<BodyVelocity> vel,
         const double rj = mass[row.j].radius;
         const double pn = std::max(xe[0], -row.cohesion_impulse);
         const double phat = pn + row.cohesion_impulse;
-        const double bt = row.mu * phat, br = row.roll_arm * phat;
+        const double bt = row.mu * phat, br = rolling_bound(row, phat);
         const double pt = std::clamp(xe[1], -bt, bt);
         const double pr = std::clamp(xe[2] * rj, -br, br);
         apply_impulse<true>(row, vel[row.i], vel[row.j], mass[row.i], mass[row.j], pn - row.pn,

@@ -52,6 +52,15 @@ inline SolverRow pack_row(const ContactRow& r) {
   return q;
 }
 
+// The bound on |P_r| of row c at the shifted normal impulse phat = P̂_n ≥ 0: μ_r r̄ P̂_n under
+// RollingLaw::load (M8), μ_r r̄ min(P̂_n, F_c Δt) under RollingLaw::neck (M8b; 0 without a neck,
+// whose cohesion_impulse is 0). The law travels in the sign of roll_arm (ContactRow), so that the
+// row stays 128 bytes. The one place the rolling bound is computed: the sweep, the Anderson
+// projection and the frozen Tresca bounds all call it.
+[[gnu::always_inline]] inline double rolling_bound(const SolverRow& c, double phat) {
+  return c.roll_arm >= 0.0 ? c.roll_arm * phat : -c.roll_arm * std::min(phat, c.cohesion_impulse);
+}
+
 // Sums of one sweep for the stopping rule (M11). All terms are impulses (torques divided by r_j).
 struct SweepSums {
   double change = 0.0;    // Σ|ΔP|
@@ -116,7 +125,7 @@ struct FrozenBounds {
     const double free_t = ut - (c.w_tt * c.pt + c.w_tr * c.pr);
     const double free_r = ur - (c.w_tr * c.pt + c.w_rr * c.pr);
     const double bt = frozen ? frozen->t : c.mu * phat;
-    const double br = frozen ? frozen->r : c.roll_arm * phat;
+    const double br = frozen ? frozen->r : rolling_bound(c, phat);
     const TangentialSolution tr = tangential(c, free_t, free_r, bt, br);
     s.pt = tr.t;
     s.pr = tr.r;

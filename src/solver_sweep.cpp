@@ -35,7 +35,7 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
       bounds.resize(packed.size());
       for (std::size_t k = 0; k < packed.size(); ++k) {
         const double phat = std::max(0.0, packed[k].pn + packed[k].cohesion_impulse);
-        bounds[k] = {packed[k].mu * phat, packed[k].roll_arm * phat};
+        bounds[k] = {packed[k].mu * phat, rolling_bound(packed[k], phat)};
       }
       sweep.frozen = bounds;
     }

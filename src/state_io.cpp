@@ -22,7 +22,7 @@ namespace compacta {
 
 namespace {
 
-constexpr std::uint64_t kMagic = 0x33415453504d4f43ull;  // "COMPSTA" + version byte 3
+constexpr std::uint64_t kMagic = 0x34415453504d4f43ull;  // "COMPSTA" + version byte 4
 
 [[noreturn]] void corrupt(const std::string& what) {
   throw std::runtime_error("state snapshot corrupt: " + what);
@@ -89,7 +89,8 @@ bool valid_material(const Material& m) {
   return std::isfinite(m.friction) && m.friction >= 0 && std::isfinite(m.rolling_friction) &&
          m.rolling_friction >= 0 && std::isfinite(m.torsion_friction) && m.torsion_friction >= 0 &&
          std::isfinite(m.cohesion_force) && m.cohesion_force >= 0 &&
-         std::isfinite(m.cohesion_range) && m.cohesion_range > 0;
+         std::isfinite(m.cohesion_range) && m.cohesion_range > 0 &&
+         byte_at(m, offsetof(Material, rolling_law)) <= static_cast<std::uint8_t>(RollingLaw::neck);
 }
 
 void validate_bodies(const Bodies& b, const WorldSettings& s) {

@@ -20,6 +20,8 @@ void validate(const Material& m) {
           "friction coefficients must be >= 0");
   require(m.cohesion_force >= 0, "cohesion force F_c must be >= 0");
   require(m.cohesion_range > 0, "cohesion range d_c must be > 0");
+  require(m.rolling_law == RollingLaw::load || m.rolling_law == RollingLaw::neck,
+          "unknown rolling law");
 }
 
 }  // namespace

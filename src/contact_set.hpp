@@ -23,9 +23,9 @@ struct ContactRow {
   Vec2 n{};                    // unit normal from i to j (t = perp(n))
   double ri = 0.0, rj = 0.0;   // radii turning tangential impulses into torques (0 for walls)
   double w_nn = 0.0, w_tt = 0.0, w_rr = 0.0, w_tr = 0.0;  // Delassus block, §3
-  double un_target = 0.0;               // −h/Δt: the normal velocity that closes the gap exactly
-  double cohesion_impulse = 0;          // F_c Δt if the pair has a neck, else 0
-  double mu = 0.0;                      // μ
+  double un_target = 0.0;       // −h/Δt: the normal velocity that closes the gap exactly
+  double cohesion_impulse = 0;  // F_c Δt if the pair has a neck, else 0
+  double mu = 0.0;              // μ
   // μ_r r̄ [length] under RollingLaw::load; −μ_r r̄ under RollingLaw::neck, whose bound is
   // |roll_arm| min(P̂_n, F_c Δt) (rolling_bound in solver_kernel.hpp, M8b)
   double roll_arm = 0.0;

@@ -36,6 +36,7 @@ capture_distance = 0.25
 [particles]
 friction = 0.4
 rolling_friction = 0.05
+rolling_law = "neck"
 cohesion_force = 2.0
 cohesion_range = 0.002
 [floor]
@@ -56,6 +57,8 @@ order = "fixed"
   EXPECT_EQ(s.packing.capture_distance, 0.25);
   EXPECT_EQ(s.particles.friction, 0.4);
   EXPECT_EQ(s.particles.rolling_friction, 0.05);
+  EXPECT_EQ(s.particles.rolling_law, RollingLaw::neck);
+  EXPECT_EQ(s.floor.rolling_law, RollingLaw::load);  // the default
   EXPECT_EQ(s.particles.cohesion_force, 2.0);
   EXPECT_EQ(s.particles.cohesion_range, 0.002);
   EXPECT_EQ(s.floor.friction, 0.1);

@@ -16,6 +16,7 @@ NAMES = {
     "laws": "laws",
     "convergence": "convergence",
     "tiny": "tiny",
+    "rolling": "rolling",
     "all": "suite",
 }
 

@@ -63,6 +63,10 @@ TEST_F(AnalysisPackage, RunnerSkipsFinishedAndResumesInterruptedRuns) {
   EXPECT_EQ(run_python_unit_tests("test_runs.py"), 0);
 }
 
+TEST_F(AnalysisPackage, RollingStudyFeaturesRecoverPlateauCrossoverExponentAndFloor) {
+  EXPECT_EQ(run_python_unit_tests("test_rolling.py"), 0);
+}
+
 TEST_F(AnalysisPackage, ShockStudyRecoversTheLawOfAFakeCompacta) {
   EXPECT_EQ(run_python_unit_tests("test_pipeline.py"), 0);
 }

@@ -56,7 +56,7 @@ def plan(quick: bool) -> Plan:
         count, aspect, mass = 30, 1.0, 0.1
         seeds = [1, 2, 3]
         mu_r = common.log_spaced(-2, 0, 1)
-        stresses = common.log_spaced(-2, 2, 1)
+        stresses = common.log_spaced(-3, 2, 1)
     else:
         count, aspect, mass = 242, 1.0, 0.1
         seeds = [1, 2, 3, 4, 5]
@@ -216,9 +216,17 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         figure(ctx, p, curves)
         rep.figure("rolling_curves", "Ẽ(σ̃), mean over seeds ± standard error, per law and μ_r; "
                    "dashed: the σ̃ → ∞ floor Ẽ_∞ of each curve.")
-    if ctx.quick:
-        rep.add("Quick size: the grid is too coarse and the system too small for the plateau and "
-                "power-law criteria to be met; the numbers show the pipeline, not the physics.", "")
+    short = [cid for cid, c in curves.items() if c["plateau_seeds"] < c["seeds"]]
+    unfit = [cid for cid, c in curves.items() if c["power_law_seeds"] < c["seeds"]]
+    if short or unfit:
+        rep.add(
+            f"Criteria not met by every seed: plateau ≥ {PLATEAU_DECADES:g} decade in "
+            f"{len(short)} of {len(curves)} curves ({', '.join(short) or '–'}), power law over ≥ "
+            f"{BETA_DECADES:g} decades in {len(unfit)} ({', '.join(unfit) or '–'}). Their plateau "
+            "extent and β are quoted as measured but are not a Fig. 6 plateau or exponent"
+            + (" (quick size: a small system on a coarse grid)." if ctx.quick else "."),
+            "",
+        )
     limited = [r.spec.id for r in loaded.values() if r.status == "time_limit"]
     if limited:
         rep.add(f"{len(limited)} runs stopped at max_time: " + ", ".join(limited[:12]), "")
@@ -251,6 +259,10 @@ def figure(ctx, p: Plan, curves: dict) -> None:
             if np.isfinite(c["E_inf"]["mean"]) and c["E_inf"]["mean"] > 0:
                 ax.axhline(c["E_inf"]["mean"], color=plots.COLORS[i % len(plots.COLORS)],
                            linestyle="--", linewidth=0.8)
+        e0 = [c["E0"]["mean"] for c in curves.values() if c["law"] == law]
+        if e0:
+            ax.axhline(float(np.mean(e0)), color="0.3", linestyle=":", linewidth=0.8,
+                       label="Ẽ_0 (mean)")
         ax.set_title(f"rolling law {law}")
         ax.set_xlabel("σ̃ = σ r / F_c")
         ax.set_ylabel("Ẽ = ν_max/ν − 1")

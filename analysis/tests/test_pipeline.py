@@ -7,7 +7,7 @@ import tempfile
 import unittest
 from pathlib import Path
 
-from compacta_analysis.studies import common, quasistatic, shock
+from compacta_analysis.studies import common, quasistatic, rolling, shock
 
 FAKE = Path(__file__).resolve().parent / "fake_compacta.py"
 
@@ -40,6 +40,34 @@ class ShockPipeline(unittest.TestCase):
             out = ctx.execute(p.specs, "shock")
             self.assertEqual({o.state_before for o in out.values()}, {"done"})
 
+
+
+class RollingPipeline(unittest.TestCase):
+    def test_every_law_gets_the_features_of_the_fake_law(self):
+        # The fake ignores the rolling law: both curves are Ẽ = min(Ẽ_0, 0.05 σ̃^(−3/4)) on
+        # σ̃ = 10⁻³…10²: plateau 10⁻³…10⁻² (1 decade; Ẽ(10⁻²) = 1.58 is within 10 % of
+        # Ẽ_0 = 1.625), β = 3/4 on 10⁻¹…10² (Ẽ ≤ Ẽ_0/2), floor Ẽ(10⁴) = 0.05·10⁻³.
+        full = rolling.plan(quick=True)
+        mu_r = full.mu_r[1]
+        specs = [s for s in full.specs if s.meta["kind"] == "vmin" or s.meta["mu_r"] == mu_r]
+        p = rolling.Plan(full.count, full.aspect_ratio, full.mass_ratio, full.seeds, [mu_r],
+                         full.stresses, full.max_time, specs)
+        with tempfile.TemporaryDirectory() as d:
+            ctx = common.Context(Path(d), quick=True, jobs=2, compacta=FAKE, log=lambda m: None)
+            ctx.execute(p.specs, "rolling")
+            summary = rolling.analyse(ctx, p)
+            self.assertEqual(len(summary["curves"]), 2)
+            E0 = 0.84 / 0.32 - 1
+            for law in rolling.LAWS:
+                c = summary["curves"][rolling.curve_id(law, mu_r)]
+                self.assertEqual(c["seeds"], 3)
+                self.assertAlmostEqual(c["beta"]["mean"], 0.75, places=6)
+                self.assertAlmostEqual(c["sigma_c"]["mean"], (0.05 / E0) ** (4 / 3), places=8)
+                self.assertAlmostEqual(c["plateau_decades"]["mean"], 1.0, places=12)
+                self.assertEqual((c["plateau_seeds"], c["power_law_seeds"]), (3, 3))
+                self.assertAlmostEqual(c["E_inf"]["mean"], 0.05e-3, places=12)
+            self.assertTrue((Path(d) / "rolling_curves.png").is_file())
+            self.assertIn("rolling law", (Path(d) / "report.md").read_text())
 
 
 class QuasistaticPipeline(unittest.TestCase):

@@ -23,10 +23,12 @@ struct ContactRow {
   Vec2 n{};                    // unit normal from i to j (t = perp(n))
   double ri = 0.0, rj = 0.0;   // radii turning tangential impulses into torques (0 for walls)
   double w_nn = 0.0, w_tt = 0.0, w_rr = 0.0, w_tr = 0.0;  // Delassus block, §3
-  double un_target = 0.0;               // −h/Δt: the normal velocity that closes the gap exactly
-  double cohesion_impulse = 0;          // F_c Δt if the pair has a neck, else 0
-  double mu = 0.0;                      // μ
-  double roll_arm = 0.0;                // μ_r r̄ [length]
+  double un_target = 0.0;       // −h/Δt: the normal velocity that closes the gap exactly
+  double cohesion_impulse = 0;  // F_c Δt if the pair has a neck, else 0
+  double mu = 0.0;              // μ
+  // μ_r r̄ [length] under RollingLaw::load; −μ_r r̄ under RollingLaw::neck, whose bound is
+  // |roll_arm| min(P̂_n, F_c Δt) (rolling_bound in solver_kernel.hpp, M8b)
+  double roll_arm = 0.0;
   double pn = 0.0, pt = 0.0, pr = 0.0;  // impulses Δt (R_n, R_t, T_r)
   std::uint8_t state = kOpen;
 };

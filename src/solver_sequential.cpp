@@ -20,9 +20,25 @@ double row_height(const ContactRow& r, std::span<const BodyPose> pose,
   return 0.5 * (pose[r.i].x.y + pose[r.j].x.y);
 }
 
+// Kept from solve to solve by the thread that steps the World (no allocation in steady state);
+// rebuilt from the rows on every call.
+struct SequentialScratch {
+  std::vector<std::uint32_t> source;  // index in ctx.rows of each packed row
+  std::vector<double> key;
+  std::vector<SolverRow> rows;
+  std::vector<std::uint8_t> states;
+  std::vector<std::uint32_t> order;  // visiting order of the packed rows (random and fixed)
+};
+
 class SequentialSweep final : public Sweep {
  public:
-  explicit SequentialSweep(SolverContext& ctx) : ctx_(ctx) {
+  SequentialSweep(SolverContext& ctx, SequentialScratch& scratch)
+      : ctx_(ctx),
+        source_(scratch.source),
+        key_(scratch.key),
+        rows_(scratch.rows),
+        states_(scratch.states),
+        order_(scratch.order) {
     const auto m = static_cast<std::uint32_t>(ctx.rows.size());
     source_.resize(m);
     std::iota(source_.begin(), source_.end(), 0u);
@@ -107,11 +123,11 @@ class SequentialSweep final : public Sweep {
 
  private:
   SolverContext& ctx_;
-  std::vector<std::uint32_t> source_;  // index in ctx.rows of each packed row
-  std::vector<double> key_;
-  std::vector<SolverRow> rows_;
-  std::vector<std::uint8_t> states_;
-  std::vector<std::uint32_t> order_;  // visiting order of the packed rows (random and fixed)
+  std::vector<std::uint32_t>& source_;
+  std::vector<double>& key_;
+  std::vector<SolverRow>& rows_;
+  std::vector<std::uint8_t>& states_;
+  std::vector<std::uint32_t>& order_;
   bool forward_ = true;
 };
 
@@ -119,7 +135,8 @@ class SequentialSweep final : public Sweep {
 
 SolveStats solve_sequential(SolverContext& ctx) {
   if (ctx.rows.empty()) return {};
-  SequentialSweep sweep(ctx);
+  thread_local SequentialScratch scratch;
+  SequentialSweep sweep(ctx, scratch);
   const SolveStats stats = iterate(sweep, ctx);
   sweep.scatter();
   return stats;

@@ -143,8 +143,10 @@ SolveStats World::solve_contacts() {
 
 SolveStats World::solve_around(std::span<const CandidatePair> added) {
   contacts_.gather_near(added, bodies_, near_);
-  SolverContext ctx{near_.rows,   bodies_.velocity, bodies_.mass,
-                    bodies_.pose, settings_.solver, rng_};
+  // The step's residual is that of the full solve: no residual pass over the near rows.
+  SolverSettings near_settings = settings_.solver;
+  near_settings.law_residual = false;
+  SolverContext ctx{near_.rows, bodies_.velocity, bodies_.mass, bodies_.pose, near_settings, rng_};
   const SolveStats stats = solve(ctx);
   contacts_.scatter_near(near_);
   return stats;

@@ -238,8 +238,11 @@ class Executors(unittest.TestCase):
         while any(alive(p) for p in pids) and time.monotonic() < end:
             time.sleep(0.1)
         self.assertEqual([p for p in pids if alive(p)], [], log.read_text())
+        # A run may come to rest between its lease and the signal: only the stopped ones resume.
+        stopped = [x["run"] for x in running if not (out / "runs" / x["run"] / "summary.json").exists()]
+        self.assertGreater(len(stopped), 0)
         self.finish(out, study(out, "--jobs", "2"), "sigterm-mpi-next")
-        self.assertTrue(all(resumed(out, lease["run"]) for lease in running))
+        self.assertTrue(all(resumed(out, run) for run in stopped))
 
     def test_second_call_on_a_running_folder_is_refused(self):
         out = self.root / "locked"

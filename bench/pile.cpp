@@ -1,7 +1,7 @@
 // compacta-bench-pile: the peers' 'pile' (pile_scene.hpp), timed as the Box2D peer times it:
 // `steps` steps, the last `timed` timed, each stage on its own clock (staged_step.hpp).
 //   compacta-bench-pile [--count 10000] [--steps 1500] [--timed 500] [--sweeps 8]
-//                       [--method gauss_seidel|colored] [--threads 1] [--order ...]
+//                       [--method sequential|strips] [--threads 1] [--order ...]
 //                       [--width 100] [--trace K]
 //   compacta-bench-pile --check [--count 1000] [--steps 200]   staged step == World::step?
 // Prints one line of key=value pairs. "contacts" are the touching (closed) contacts, as Box2D

@@ -1,6 +1,6 @@
 // compacta-bench-shock: the shock compaction of shock_scene.hpp run to rest in-process, with the
 // solver statistics the sweeps study needs (docs/performance.md, "Sweeps per step").
-//   compacta-bench-shock [--sigma 1] [--count 1000] [--method gauss_seidel|colored]
+//   compacta-bench-shock [--sigma 1] [--count 1000] [--method sequential|strips]
 //                        [--threads 1] [--order
 //                        symmetric_y|random_each_sweep|random_each_step|fixed]
 //                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]

@@ -128,10 +128,12 @@ stress = $1
 rest_velocity = $(/usr/bin/python3 -c "print(1e-4 * max(1.0, $1) ** 0.5)")
 rest_energy = $(/usr/bin/python3 -c "print(1e-8 * max(1.0, $1))")
 [solver]
-time_step = 5e-3
-tolerance = 1e-4
+# The scenario defaults (eps = 1e-3, dt = 1e-2, docs/performance.md "Converged defaults") unless
+# SHOCK_TOLERANCE / SHOCK_DT say otherwise (the table before 2026-12-16: 1e-4 and 5e-3).
+time_step = ${SHOCK_DT:-1e-2}
+tolerance = ${SHOCK_TOLERANCE:-1e-3}
 max_sweeps = 100000
-method = "${SHOCK_METHOD:-colored}"
+method = "${SHOCK_METHOD:-sequential}"
 [output]
 series_interval = 1.0
 profile_interval = 0.0
@@ -176,16 +178,16 @@ log "machine $MACHINE, $REPS repetition(s), work folder $work"
 for rep in $(seq 1 "$REPS"); do
   log "repetition $rep: pile N = 1000 (settled window)"
   [ "$BOX2D" = 1 ] && box2d_pile pile_settled_1000 "$rep" 1000 1500 500
-  compacta_pile pile_settled_1000 "$rep" 1000 1500 500 --method colored
+  compacta_pile pile_settled_1000 "$rep" 1000 1500 500 --method strips
   for n in $NS_COLLAPSE; do
     log "repetition $rep: pile N = $n (collapse window)"
     [ "$BOX2D" = 1 ] && box2d_pile "pile_collapse_$n" "$rep" "$n" 60 30
-    compacta_pile "pile_collapse_$n" "$rep" "$n" 60 30 --method colored
+    compacta_pile "pile_collapse_$n" "$rep" "$n" 60 30 --method strips
   done
   log "repetition $rep: parallel sweep, N = 10000, $THREADS threads"
-  l=$(timed "$pile" --count 10000 --steps 60 --timed 30 --method colored --threads "$THREADS")
+  l=$(timed "$pile" --count 10000 --steps 60 --timed 30 --method strips --threads "$THREADS")
   record pile_collapse_10000_threads compacta "$rep" "$l"
-  l=$(timed "$pile" --count 10000 --steps 60 --timed 30 --method gauss_seidel)
+  l=$(timed "$pile" --count 10000 --steps 60 --timed 30 --method sequential)
   record pile_collapse_10000_sequential compacta "$rep" "$l"
   if [ "$QUICK" != 1 ] && [ "$BOX2D" = 1 ] && [ "$rep" = 1 ]; then
     log "repetition $rep: Box2D pile N = 10000 (settled window, Box2D only)"
@@ -194,7 +196,7 @@ for rep in $(seq 1 "$REPS"); do
   if [ "$SICONOS" = 1 ]; then
     log "repetition $rep: Siconos and compacta, pile N = 500"
     siconos_pile pile_siconos_500 "$rep" 500 600 200
-    compacta_pile pile_siconos_500 "$rep" 500 600 200 --method colored
+    compacta_pile pile_siconos_500 "$rep" 500 600 200 --method strips
   fi
   for s in $([ "$SHOCK" = 1 ] && [ "$rep" -le "$SHOCK_REPS" ] && echo 1 10); do
     log "repetition $rep: shock compaction sigma~ = $s"
@@ -204,7 +206,7 @@ for rep in $(seq 1 "$REPS"); do
 done
 if [ "$BIG" = 1 ]; then
   log "pile scaling: N = 10^4 and 10^6 at the same depth (box 100 and 10^4 wide), once"
-  l=$(timed "$pile" --count 1000000 --width 10000 --steps 60 --timed 30 --method colored)
+  l=$(timed "$pile" --count 1000000 --width 10000 --steps 60 --timed 30 --method strips)
   record pile_collapse_wide_1000000 compacta 1 "$l"
 fi
 

@@ -69,16 +69,16 @@ bool fixed_body(const BodyMass& m) {
 
 template <bool WriteI, bool Sums>
 SweepSums sweep_block(Scratch& s, const Block& b, bool backward, BodyVelocity* vel,
-                      const BodyMass* mass, double negligible) {
+                      const BodyMass* mass, double negligible, const FrozenBounds* frozen) {
   SweepSums sums;
+  const auto visit = [&](std::uint32_t p) {
+    update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, sums,
+                             frozen ? frozen + p : nullptr);
+  };
   if (backward) {
-    for (std::uint32_t p = b.end; p-- > b.begin;) {
-      update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, sums);
-    }
+    for (std::uint32_t p = b.end; p-- > b.begin;) visit(p);
   } else {
-    for (std::uint32_t p = b.begin; p < b.end; ++p) {
-      update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, sums);
-    }
+    for (std::uint32_t p = b.begin; p < b.end; ++p) visit(p);
   }
   return sums;
 }
@@ -377,13 +377,16 @@ class StripSweep final : public Sweep {
     BodyVelocity* vel = ctx_.velocity.data();
     const BodyMass* mass = ctx_.mass.data();
     const double eps = negligible_;
+    // Frozen friction bounds (the Tresca problem) per packed row, as in the sequential sweep.
+    const FrozenBounds* f = frozen.empty() ? nullptr : frozen.data();
     if (sums_) {
-      s_.partial[b] = block.write_i ? sweep_block<true, true>(s_, block, backward, vel, mass, eps)
-                                    : sweep_block<false, true>(s_, block, backward, vel, mass, eps);
+      s_.partial[b] = block.write_i
+                          ? sweep_block<true, true>(s_, block, backward, vel, mass, eps, f)
+                          : sweep_block<false, true>(s_, block, backward, vel, mass, eps, f);
     } else if (block.write_i) {
-      sweep_block<true, false>(s_, block, backward, vel, mass, eps);
+      sweep_block<true, false>(s_, block, backward, vel, mass, eps, f);
     } else {
-      sweep_block<false, false>(s_, block, backward, vel, mass, eps);
+      sweep_block<false, false>(s_, block, backward, vel, mass, eps, f);
     }
   }
 

@@ -543,12 +543,12 @@ void Run::write_summary(const char* status) {
   // energy per particle and piston stress over the load. The instantaneous balance above
   // jitters with the solver's tolerance; these means are what the rule tested.
   if (st_.rest.windows > 0) {
-    f["rest_window"] = {{"piston_speed", st_.rest.last_speed},
-                        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
-                        {"piston_balance", piston_load() > 0
-                                               ? nlohmann::ordered_json(st_.rest.last_stress /
-                                                                        piston_load())
-                                               : nullptr}};
+    f["rest_window"] = {
+        {"piston_speed", st_.rest.last_speed},
+        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
+        {"piston_balance", piston_load() > 0
+                               ? nlohmann::ordered_json(st_.rest.last_stress / piston_load())
+                               : nullptr}};
   }
   f["z"] = m.z;
   f["z_no_rattlers"] = m.z_no_rattlers;

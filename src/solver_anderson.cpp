@@ -21,7 +21,7 @@ void read_impulses(std::span<const SolverRow> rows, std::span<const BodyMass> ma
 // Solves the depth × depth system G γ = b (G symmetric positive semi-definite) by Gaussian
 // elimination with partial pivoting on G + δ I, δ a small multiple of its trace (the columns
 // of ΔF become nearly dependent as the iterates converge).
-bool solve_small(std::vector<double> g, std::vector<double>& b, int n) {
+bool solve_small(std::vector<double>& g, std::vector<double>& b, int n) {
   double trace = 0.0;
   for (int k = 0; k < n; ++k) trace += g[static_cast<std::size_t>(k * n + k)];
   if (!(trace > 0.0) || !std::isfinite(trace)) return false;
@@ -132,7 +132,10 @@ bool Anderson::mix(std::span<SolverRow> rows, std::span<BodyVelocity> vel,
     }
     // γ from the normal equations of the columns in use.
     const int m = columns_;
-    std::vector<double> gm(static_cast<std::size_t>(m * m)), b(static_cast<std::size_t>(m));
+    std::vector<double>& gm = scratch_gm_;
+    std::vector<double>& b = scratch_b_;
+    gm.resize(static_cast<std::size_t>(m * m));
+    b.resize(static_cast<std::size_t>(m));
     for (int a = 0; a < m; ++a) {
       for (int d = 0; d < m; ++d)
         gm[static_cast<std::size_t>(a * m + d)] = gram_[static_cast<std::size_t>(a * depth_ + d)];

@@ -58,6 +58,7 @@ class Anderson {
   std::vector<BodyVelocity> saved_vel_;
   int restarts_ = 0;
   std::vector<double> scratch_g_, scratch_f_;
+  std::vector<double> scratch_gm_, scratch_b_;  // the small least-squares system of a mix
 };
 
 }  // namespace compacta

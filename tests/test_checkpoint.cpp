@@ -11,6 +11,7 @@
 #include <string>
 
 #include "checkpoint.hpp"
+#include "run_support.hpp"
 #include "runner.hpp"
 #include "scenario_io.hpp"
 
@@ -19,10 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing_support::read_file;
 
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;

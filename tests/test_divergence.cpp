@@ -10,6 +10,7 @@
 #include <string>
 
 #include "divergence.hpp"
+#include "run_support.hpp"
 #include "runner.hpp"
 #include "scenario_io.hpp"
 
@@ -19,9 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("diverge_" + name);
-  fs::remove_all(d);
-  return d;
+  return testing_support::fresh_test_dir("diverge_", name);
 }
 
 std::string status_of(const fs::path& dir) {

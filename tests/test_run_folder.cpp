@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "run_support.hpp"
 #include "runner.hpp"
 #include "scenario_io.hpp"
 
@@ -22,15 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("folder_" + name);
-  fs::remove_all(d);
-  return d;
+  return testing_support::fresh_test_dir("folder_", name);
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing_support::read_file;
 
 nlohmann::json summary_without_wall_time(const fs::path& dir) {
   auto j = nlohmann::json::parse(read_file(dir / "summary.json"));

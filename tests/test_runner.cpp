@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "run_support.hpp"
 #include "runner.hpp"
 #include "scenario_io.hpp"
 
@@ -26,19 +27,12 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("runner_" + name);
-  fs::remove_all(d);
-  return d;
+  return testing_support::fresh_test_dir("runner_", name);
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing_support::read_file;
 
-nlohmann::json read_json(const fs::path& p) {
-  return nlohmann::json::parse(read_file(p));
-}
+using testing_support::read_json;
 
 std::vector<std::vector<double>> read_csv(const fs::path& p, std::vector<std::string>& header) {
   std::ifstream in(p);

@@ -2,7 +2,7 @@
 # end-to-end programs that scripts/bench-side-by-side.sh runs beside the peers.
 find_package(benchmark REQUIRED)
 
-add_library(compacta_bench STATIC pile_scene.cpp shock_scene.cpp staged_step.cpp)
+add_library(compacta_bench STATIC pile_scene.cpp shock_scene.cpp)
 target_include_directories(compacta_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(compacta_bench PUBLIC compacta_run compacta_scenes compacta_engine)
 

@@ -2,7 +2,7 @@
 // (pile_scene.hpp), after `kSettle` steps so that the contact network is that of a pile:
 //   NeighbourSearch/N         stage 2, the cell list
 //   Solve/method/threads/N    stage 5 with one sweep and with eight: per sweep = (8 − 1)/7
-//   Step/method/N             the whole step (staged_step.hpp)
+//   Step/method/N             the whole step (World::step)
 // The counters give rows (contact rows swept) and updates per second.
 //   compacta-bench-micro --benchmark_filter=Solve --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
@@ -12,7 +12,7 @@
 
 #include "pile_scene.hpp"
 #include "solver.hpp"
-#include "staged_step.hpp"
+#include "world.hpp"
 
 namespace compacta::bench {
 namespace {
@@ -20,14 +20,13 @@ namespace {
 constexpr int kSettle = 200;
 
 // One settled pile per (N, method, threads), built once per process.
-StagedWorld& settled_pile(int n, SolverMethod method, int threads) {
-  static std::map<std::tuple<int, int, int>, std::unique_ptr<StagedWorld>> cache;
+World& settled_pile(int n, SolverMethod method, int threads) {
+  static std::map<std::tuple<int, int, int>, std::unique_ptr<World>> cache;
   auto& slot = cache[{n, static_cast<int>(method), threads}];
   if (!slot) {
     PileSettings ps{.count = n, .method = method, .threads = threads};
-    World world(pile_world_settings(ps));
-    build_pile(world, ps);
-    slot = std::make_unique<StagedWorld>(world);
+    slot = std::make_unique<World>(pile_world_settings(ps));
+    build_pile(*slot, ps);
     for (int k = 0; k < kSettle; ++k) slot->step();
   }
   return *slot;
@@ -35,7 +34,7 @@ StagedWorld& settled_pile(int n, SolverMethod method, int threads) {
 
 void NeighbourSearchPile(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  StagedWorld& w = settled_pile(n, SolverMethod::sequential, 1);
+  World& w = settled_pile(n, SolverMethod::sequential, 1);
   NeighbourSearch search;
   std::vector<CandidatePair> out;
   for (auto _ : state) {
@@ -52,7 +51,7 @@ void NeighbourSearchPile(benchmark::State& state) {
 void Solve(benchmark::State& state, SolverMethod method, int sweeps) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  StagedWorld& w = settled_pile(n, method, threads);
+  World& w = settled_pile(n, method, threads);
   std::vector<ContactRow> rows(w.contact_set().rows().begin(), w.contact_set().rows().end());
   Bodies bodies = w.bodies();
   SolverSettings s = w.settings().solver;
@@ -71,7 +70,7 @@ void Solve(benchmark::State& state, SolverMethod method, int sweeps) {
 
 void StepPile(benchmark::State& state, SolverMethod method) {
   const int n = static_cast<int>(state.range(0));
-  StagedWorld& w = settled_pile(n, method, 1);
+  World& w = settled_pile(n, method, 1);
   for (auto _ : state) benchmark::DoNotOptimize(w.step());
   state.counters["rows"] = static_cast<double>(w.contact_set().size());
 }

@@ -1,9 +1,10 @@
 // compacta-bench-pile: the peers' 'pile' (pile_scene.hpp), timed as the Box2D peer times it:
-// `steps` steps, the last `timed` timed, each stage on its own clock (staged_step.hpp).
+// `steps` steps, the last `timed` timed, each stage on its own clock (World::set_profile,
+// step_profile.hpp).
 //   compacta-bench-pile [--count 10000] [--steps 1500] [--timed 500] [--sweeps 8]
 //                       [--method sequential|strips] [--threads 1] [--order ...]
 //                       [--width 100] [--trace K]
-//   compacta-bench-pile --check [--count 1000] [--steps 200]   staged step == World::step?
+//   compacta-bench-pile --check [--count 1000] [--steps 200]   profiled step == plain step?
 // Prints one line of key=value pairs. "contacts" are the touching (closed) contacts, as Box2D
 // counts manifold points; "rows" are all rows of the contact problem (candidate pairs within
 // their per-pair alert distance, and the pairs stage 5b added), which the sweep visits too.
@@ -24,7 +25,7 @@
 
 #include "bench_args.hpp"
 #include "pile_scene.hpp"
-#include "staged_step.hpp"
+#include "world.hpp"
 
 using namespace compacta;
 using namespace compacta::bench;
@@ -59,29 +60,33 @@ double rms_speed(const Bodies& b) {
   return b.disks.empty() ? 0.0 : std::sqrt(s / static_cast<double>(b.disks.size()));
 }
 
-// The staged step against World::step on the same pile: the same bits, or the first difference.
-// Also counts the steps whose stage 5b added rows, so that a pass says whether it was exercised.
+// A World stepped with the stage clocks against one without: the same bits, or the first
+// difference. Also counts the steps whose stage 5b added rows, so that a pass says whether it
+// was exercised.
 int check(const PileSettings& ps, int steps) {
   World world(pile_world_settings(ps));
   build_pile(world, ps);
-  StagedWorld staged(world);
+  World profiled(pile_world_settings(ps));
+  build_pile(profiled, ps);
+  StepProfile profile;
+  profiled.set_profile(&profile);
   int resolved_steps = 0;
   std::uint64_t added = 0;
   for (int k = 0; k < steps; ++k) {
     const StepStats a = world.step();
-    const SolveStats b = staged.step();
-    resolved_steps += staged.last_resolve().rounds > 0 ? 1 : 0;
-    added += staged.last_resolve().added;
-    if (a.sweeps != b.sweeps || a.contacts != staged.contact_set().size()) {
-      std::printf("check=mismatch step=%d sweeps=%d/%d rows=%u/%zu\n", k, a.sweeps, b.sweeps,
-                  a.contacts, staged.contact_set().size());
+    const StepStats b = profiled.step();
+    resolved_steps += profile.last_resolve.rounds > 0 ? 1 : 0;
+    added += profile.last_resolve.added;
+    if (a.sweeps != b.sweeps || a.contacts != b.contacts) {
+      std::printf("check=mismatch step=%d sweeps=%d/%d rows=%u/%u\n", k, a.sweeps, b.sweeps,
+                  a.contacts, b.contacts);
       return 1;
     }
     for (std::uint32_t body = 0; body < world.body_count(); ++body) {
       const Vec2 x = world.bodies().pose[body].x;
-      const Vec2 y = staged.bodies().pose[body].x;
+      const Vec2 y = profiled.bodies().pose[body].x;
       const BodyVelocity& u = world.bodies().velocity[body];
-      const BodyVelocity& v = staged.bodies().velocity[body];
+      const BodyVelocity& v = profiled.bodies().velocity[body];
       if (std::memcmp(&x, &y, sizeof x) != 0 || std::memcmp(&u, &v, sizeof u) != 0) {
         std::printf("check=mismatch step=%d body=%u\n", k, body);
         return 1;
@@ -116,11 +121,10 @@ int main(int argc, char** argv) {
   const int timed = std::clamp(args.integer("--timed", 500), 1, steps);
 
   const long rss_before = rss_kib();
-  StagedWorld w = [&] {
-    World world(pile_world_settings(ps));
-    build_pile(world, ps);
-    return StagedWorld(world);
-  }();
+  World w(pile_world_settings(ps));
+  build_pile(w, ps);
+  StepProfile profile;
+  w.set_profile(&profile);
   const int trace = args.integer("--trace", 0);  // print the state every `trace` steps
   const SolverSettings fixed_sweeps = w.settings().solver;
   if (settle_tolerance > 0.0) {
@@ -131,28 +135,28 @@ int main(int argc, char** argv) {
     w.set_solver(converged);
   }
   for (int k = 0; k < steps - timed; ++k) {
-    const SolveStats last = w.step();
+    const StepStats last = w.step();
     if (trace > 0 && k % trace == 0) {
-      std::fprintf(stderr, "step %d mean_height %.4f rms_speed %.4f rows %zu closed %u sweeps %d\n",
-                   k, mean_height(w.bodies()), rms_speed(w.bodies()), w.contact_set().size(),
-                   closed_contacts(w.contact_set()), last.sweeps);
+      std::fprintf(stderr, "step %d mean_height %.4f rms_speed %.4f rows %u closed %u sweeps %d\n",
+                   k, mean_height(w.bodies()), rms_speed(w.bodies()), last.contacts, last.closed,
+                   last.sweeps);
     }
   }
   w.set_solver(fixed_sweeps);
   const double height_start = mean_height(w.bodies());
-  w.times = {};
+  profile = {};
   std::vector<double> step_ms;
   double rows = 0.0, closed = 0.0, candidates = 0.0, added = 0.0, resolve_sweeps = 0.0;
   const double cpu0 = process_cpu_seconds();
   for (int k = 0; k < timed; ++k) {
-    const double before = w.times.total();
-    w.step();
-    step_ms.push_back(1e3 * (w.times.total() - before));
-    rows += static_cast<double>(w.contact_set().size());
-    closed += closed_contacts(w.contact_set());
-    candidates += static_cast<double>(w.candidates());
-    added += w.last_resolve().added;
-    resolve_sweeps += w.last_resolve().sweeps;
+    const double before = profile.total();
+    const StepStats st = w.step();
+    step_ms.push_back(1e3 * (profile.total() - before));
+    rows += static_cast<double>(st.contacts);
+    closed += st.closed;
+    candidates += static_cast<double>(w.candidate_count());
+    added += profile.last_resolve.added;
+    resolve_sweeps += profile.last_resolve.sweeps;
   }
   const double cpu_s = process_cpu_seconds() - cpu0;
   rows /= timed;
@@ -160,7 +164,7 @@ int main(int argc, char** argv) {
   candidates /= timed;
   added /= timed;
   resolve_sweeps /= timed;
-  const StageTimes& t = w.times;
+  const StepProfile& t = profile;
   std::vector<double> sorted = step_ms;
   std::sort(sorted.begin(), sorted.end());
   const double step_s = t.total() / timed;

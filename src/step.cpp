@@ -8,18 +8,24 @@ namespace compacta {
 
 StepStats World::step() {
   StepStats s;
+  StageClock clock(profile_);
   // 1. Free velocities: v_free = v + Δt M⁻¹ F_ext.
   integrate_external_forces(bodies_, settings_);
+  clock.lap(&StepProfile::integrate);
   // 2. Candidate pairs within their per-pair alert distance (M3): the lower bound, plus what the
   //    pair's approach at the start of the step and the allowed velocity changes close in Δt.
   s.alert = base_alert_distance();
   find_contacts_per_pair(s.alert);
+  clock.lap(&StepProfile::search);
   // 3. Persistent contacts: frames frozen at the start of the step, gaps, necks, Delassus blocks.
   const NeckEvents broken = contacts_.update(candidates_, bodies_, settings_);
+  clock.lap(&StepProfile::contacts);
   // 4. Warm start: the previous step's impulses of persisting pairs.
   warm_start();
+  clock.lap(&StepProfile::warm_start);
   // 5. Nonlinear Gauss–Seidel on the predicted-gap contact law.
   SolveStats solve = solve_contacts();
+  clock.lap(&StepProfile::solve);
   // 5b. A pair left without a row is exact as long as the solved velocities keep it open
   //     (h' ≥ 0 with zero force, M2). That holds for every pair whose bodies changed velocity by
   //     less than the extensions allowed; the pairs of the others are tested exactly, and those
@@ -28,30 +34,39 @@ StepStats World::step() {
   //     pathological cascade). Every pair of the step thus obeys (M2) as if all had rows: the
   //     alert decides which rows the sweeps visit, never which contacts can close. If the
   //     solve had converged, one more solve over all rows makes (M11) cover the added rows.
-  bool resumed = false;
+  StepProfile::Resolve resolve;
   for (int round = 0; round < 64; ++round) {
     contacts_.find_closing_pairs(search_, bodies_, free_velocity_, extension_, settings_, added_);
     if (added_.empty()) break;
     contacts_.insert(added_, bodies_, settings_);
-    solve.sweeps += solve_around(added_).sweeps;
-    resumed = true;
+    const int sweeps = solve_around(added_).sweeps;
+    solve.sweeps += sweeps;
+    resolve.sweeps += sweeps;
+    resolve.added += static_cast<std::uint32_t>(added_.size());
+    ++resolve.rounds;
   }
-  if (resumed && solve.converged) {
+  if (resolve.rounds > 0 && solve.converged) {
     const SolveStats check = solve_contacts();
     solve.sweeps += check.sweeps;
+    resolve.sweeps += check.sweeps;
+    resolve.full_solve = true;
     solve.residual = check.residual;
     solve.converged = check.converged;
     solve.law_residual_max = check.law_residual_max;
     solve.law_residual_mean = check.law_residual_mean;
   }
+  if (profile_ != nullptr) profile_->last_resolve = resolve;
+  clock.lap(&StepProfile::resolve);
   // 6. Positions with the end-of-step velocities.
   integrate_positions(bodies_, settings_);
+  clock.lap(&StepProfile::integrate);
   // 7. Forces for output and the next warm start; necks of pairs that touched.
   store_forces();
   std::uint64_t formed = broken.formed;
   if (settings_.neck_formation == NeckFormation::on_contact) {
     formed += contacts_.form_necks_on_contact(bodies_, settings_);
   }
+  clock.lap(&StepProfile::store);
 
   time_ += settings_.time_step;
   s.sweeps = solve.sweeps;

@@ -13,6 +13,7 @@
 #include "rng.hpp"
 #include "settings.hpp"
 #include "solver.hpp"
+#include "step_profile.hpp"
 
 namespace compacta {
 
@@ -79,6 +80,12 @@ class World {
 
   // Advances the system by one time step Δt (step.cpp).
   StepStats step();
+  // Clocks on the stages of step() (step_profile.hpp), added to *profile from the next step on;
+  // nullptr (the default) turns them off. The step's results do not depend on it.
+  void set_profile(StepProfile* profile) { profile_ = profile; }
+  // Replaces the solver settings from the next step on (benchmarks: settle converged, then time
+  // a fixed number of sweeps).
+  void set_solver(const SolverSettings& solver) { settings_.solver = solver; }
 
   // State.
   double time() const { return time_; }
@@ -100,6 +107,9 @@ class World {
   Vec2 contact_force_on(BodyId b) const;
   const RunStats& run_stats() const { return run_; }
   const StepStats& last_step() const { return last_; }
+  // The contact rows of the last step and its candidate pairs (benchmarks).
+  const ContactSet& contact_set() const { return contacts_; }
+  std::size_t candidate_count() const { return candidates_.size(); }
 
   // Complete state for checkpoints (state_io.cpp): a World made with the same settings that
   // reads it continues bit-identically. read_state validates every count, index, flag and
@@ -133,6 +143,7 @@ class World {
   double time_ = 0.0;
   StepStats last_;
   RunStats run_;
+  StepProfile* profile_ = nullptr;  // not owned; stage clocks of step() when set
 };
 
 }  // namespace compacta

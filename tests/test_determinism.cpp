@@ -86,6 +86,31 @@ TEST(Determinism, SameSettingsAndSeedGiveBitIdenticalRuns) {
   }
 }
 
+// The stage clocks (World::set_profile) observe the step without changing it: a profiled world
+// and a plain one stay bit-identical, the clocks sum to a positive time in which the solve has
+// its share, and stage 5b's record is that of the last step.
+TEST(Determinism, StageProfileLeavesTheStepBitIdenticalAndTimesEveryStage) {
+  Compaction a = make_compaction(kDts[0], 1, SweepOrder::random_each_sweep);
+  Compaction b = make_compaction(kDts[0], 1, SweepOrder::random_each_sweep);
+  StepProfile profile;
+  b.world->set_profile(&profile);
+  for (int s = 0; s < kSteps; ++s) {
+    const StepStats sa = a.world->step();
+    const StepStats sb = b.world->step();
+    ASSERT_TRUE(same_bits(state_of(*a.world), state_of(*b.world))) << "step " << s;
+    ASSERT_EQ(sa.sweeps, sb.sweeps);
+    ASSERT_LE(profile.last_resolve.sweeps, sb.sweeps);
+  }
+  EXPECT_GT(profile.solve, 0.0);
+  EXPECT_GT(profile.search, 0.0);
+  EXPECT_GT(profile.integrate, 0.0);
+  EXPECT_GE(profile.total(), profile.solve + profile.search + profile.integrate);
+  b.world->set_profile(nullptr);
+  const double before = profile.total();
+  b.world->step();
+  EXPECT_EQ(profile.total(), before);  // off again: no clock is read
+}
+
 // A different solver seed permutes the sweeps differently, so the converged impulses differ at
 // the level of the tolerance ε = 1e-6 and the bits differ; the physics does not: the solid
 // fraction agrees to 1e-4 (measured: 1e-9 or better). With the fixed sweep order the seed is

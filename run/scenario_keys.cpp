@@ -293,9 +293,12 @@ std::vector<ScenarioKey> make_keys() {
       [](Scenario& s) -> SolverMethod& { return s.solver.method; },
       {{"sequential", SolverMethod::sequential}, {"strips", SolverMethod::strips}}));
   k.push_back(choice<SolverAcceleration>(
-      "solver.acceleration", "acceleration of the sweeps: none or anderson (same solutions)",
+      "solver.acceleration",
+      "acceleration of the sweeps: none, anderson or tresca (same solutions)",
       [](Scenario& s) -> SolverAcceleration& { return s.solver.acceleration; },
-      {{"none", SolverAcceleration::none}, {"anderson", SolverAcceleration::anderson}}));
+      {{"none", SolverAcceleration::none},
+       {"anderson", SolverAcceleration::anderson},
+       {"tresca", SolverAcceleration::tresca}}));
   k.push_back(integer<int>(
       "solver.anderson_depth", "1", "sweeps mixed by Anderson acceleration",
       [](Scenario& s) -> int& { return s.solver.anderson_depth; }, 1, 64));

@@ -17,3 +17,6 @@ target_link_libraries(compacta-bench-shock PRIVATE compacta_bench)
 
 add_executable(compacta-bench-solvers solve_variants.cpp)
 target_link_libraries(compacta-bench-solvers PRIVATE compacta_bench)
+
+add_executable(compacta-bench-error error_curve.cpp)
+target_link_libraries(compacta-bench-error PRIVATE compacta_bench)

@@ -1,0 +1,76 @@
+// compacta-bench-error: how far a step's solution is after k sweeps. The shock compaction of
+// shock_scene.hpp is run with the default solver to step --at; from that state one step is
+// solved to a tight reference (ε = 10⁻⁹, at most --ref-sweeps sweeps) and, for k = 1, 2, 4, …,
+// --max-k, with exactly k sweeps. Printed per k: the error of the disks' velocities and spins
+// and of the contacts' normal forces against the reference (mean absolute, relative to the mean
+// |v_y| and the mean |R_n| of the reference) and the contact-law residual (M11b)
+// (docs/performance.md, "What keeps the sweeps per step high").
+//   compacta-bench-error [--sigma 1] [--count 1000] [--at 3000] [--mu 0.3] [--mu-r 0.1]
+//                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
+//                        [--max-k 1024]
+#include <cmath>
+#include <cstdio>
+
+#include "bench_args.hpp"
+#include "shock_scene.hpp"
+#include "world.hpp"
+
+using namespace compacta;
+using namespace compacta::bench;
+
+int main(int argc, char** argv) {
+  const Args args(argc, argv);
+  ShockBenchSettings bs;
+  bs.stress_tilde = args.real("--sigma", 1.0);
+  bs.count = args.integer("--count", 1000);
+  bs.friction = args.real("--mu", bs.friction);
+  bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
+  const int at = args.integer("--at", 3000);
+  const int max_k = args.integer("--max-k", 1024);
+  ShockScene scene = make_shock_scene(shock_scenario(bs));
+  World& w = *scene.world;
+  for (int k = 0; k < at; ++k) w.step();
+
+  World ref = w;
+  SolverSettings tight = w.settings().solver;
+  tight.order = args.order(tight.order);
+  tight.tolerance = 1e-9;
+  tight.min_sweeps = 1;
+  tight.max_sweeps = args.integer("--ref-sweeps", 20000);
+  ref.set_solver(tight);
+  const StepStats rs = ref.step();
+  const auto& disks = ref.bodies().disks;
+  double v_scale = 0.0;
+  for (const auto d : disks) v_scale += std::abs(ref.bodies().velocity[d].v.y);
+  v_scale /= static_cast<double>(disks.size());
+  const std::vector<ContactView> ref_contacts = ref.contacts();
+  double f_scale = 0.0;
+  for (const ContactView& c : ref_contacts) f_scale += std::abs(c.force_n);
+  std::printf("at=%d t=%.2f rows=%u ref_sweeps=%d ref_residual=%.3g mean_abs_vy=%.4g\n", at,
+              w.time(), rs.contacts, rs.sweeps, rs.residual, v_scale);
+  for (int k = 1; k <= max_k; k *= 2) {
+    World t = w;
+    SolverSettings fixed = tight;
+    fixed.min_sweeps = fixed.max_sweeps = k;
+    t.set_solver(fixed);
+    const StepStats st = t.step();
+    double dv = 0.0, dw = 0.0;
+    for (const auto d : disks) {
+      const BodyVelocity& a = t.bodies().velocity[d];
+      const BodyVelocity& b = ref.bodies().velocity[d];
+      dv += std::abs(a.v.x - b.v.x) + std::abs(a.v.y - b.v.y);
+      dw += std::abs(a.w - b.w);
+    }
+    const std::vector<ContactView> cs = t.contacts();
+    double df = 0.0;
+    const bool same_rows = cs.size() == ref_contacts.size();
+    for (std::size_t c = 0; same_rows && c < cs.size(); ++c) {
+      df += std::abs(cs[c].force_n - ref_contacts[c].force_n);
+    }
+    const double n = static_cast<double>(disks.size());
+    std::printf("k=%d velocity_error=%.3e spin_error=%.3e force_error=%s%.3e law_residual=%.3e\n",
+                k, dv / n / v_scale, dw / n / v_scale, same_rows ? "" : "(rows differ)",
+                same_rows ? df / f_scale : NAN, st.law_residual_mean);
+  }
+  return 0;
+}

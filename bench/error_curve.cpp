@@ -7,7 +7,8 @@
 // (docs/performance.md, "What keeps the sweeps per step high").
 //   compacta-bench-error [--sigma 1] [--count 1000] [--at 3000] [--mu 0.3] [--mu-r 0.1]
 //                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
-//                        [--max-k 1024]
+//                        [--max-k 1024] [--acceleration none|anderson|tresca] [--depth 5]
+// (the accelerations apply to the k-sweep solves, not to the reference).
 #include <cmath>
 #include <cstdio>
 
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
     World t = w;
     SolverSettings fixed = tight;
     fixed.min_sweeps = fixed.max_sweeps = k;
+    fixed.acceleration = args.acceleration(SolverAcceleration::none);
+    fixed.anderson_depth = args.integer("--depth", fixed.anderson_depth);
     t.set_solver(fixed);
     const StepStats st = t.step();
     double dv = 0.0, dw = 0.0;

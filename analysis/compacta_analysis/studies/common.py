@@ -8,19 +8,23 @@ r = ρ = 1.
 
 Numerical settings that depend on the piston stress σ̃ (rigid particles have no other stress
 scale than F_c/r, so velocities scale as √(σ/ρ) (Eq. 11) and times as 1/√σ̃):
-- time step Δt = Δt_0 · min(1, σ̃^(−1/2)), Δt_0 = 5·10⁻³: above σ̃ = 1 the displacement per step
-  v·Δt stays what it is at σ̃ = 1 (≈ d_c). A fixed Δt lets v·Δt grow as √σ̃ beyond the cohesion
-  range, where a too large Δt raises the effective cohesion (PHYSICS.md §5); the convergence
-  study checks both rules.
-- rest criteria: piston speed < 10⁻² √σ̃ during 5 σ̃^(−1/2) time units (1000 steps for
-  σ̃ ≥ 1), no kinetic-energy criterion. Scaled with the velocity and time scales, far below the
-  compaction speed but above the residual jitter of a jammed packing (piston jitter
-  10⁻⁵…10⁻³). compacta's default speed 10⁻⁴ is never met at high stress and is met at low
-  stress before the piston has started. compacta itself adds, for every run: each step of the
-  window converged and the particles carry the piston load within
-  protocol.rest_stress_tolerance (5 %), so a still packing with unbalanced forces is never
-  taken for a final state (docs/formats.md, "When a run ends").
-- solver tolerance ε = 10⁻⁴ (relative impulse change), at most 1000 sweeps per step.
+- shock time step Δt = Δt_0 · min(DT_LOW_CAP, σ̃^(−1/2)), Δt_0 = 10⁻²: the displacement per step
+  v·Δt stays what it is at σ̃ = 1 (≈ 10⁻² r) for σ̃ ≥ 1/DT_LOW_CAP² = 1/4. Below, Δt stays at
+  2·10⁻²: cohesion has a time scale of its own, √(m d_c/F_c) ≈ 0.056, and a step longer than
+  that lets one step's cohesive impulse F_c Δt catch pairs that separate faster than the
+  physical capture speed √(2 F_c d_c/m_eff) ≈ 0.036 (PHYSICS.md §5, "a too large Δt raises the
+  effective cohesion"). A fixed Δt would let v·Δt grow as √σ̃ beyond the cohesion range.
+- solver tolerance ε = 10⁻³ (relative impulse change), at most 1000 sweeps per step.
+  The convergence study (`compacta study convergence`, N = 242, 5 seeds, σ̃ = 10⁻³…10²) checks
+  Δt/2 and ε/100 against these, paired by seed (docs/studies.md, "Convergence").
+- The strain-controlled and quasi-static studies keep Δt = SLOW_DT = 5·10⁻³ and
+  ε = SLOW_TOLERANCE = 10⁻⁴, the settings they were checked with.
+- rest criteria: piston speed < 10⁻² √σ̃ as a mean over 5 σ̃^(−1/2) time units (1000 steps for
+  σ̃ ≥ 1; the settled rule, docs/formats.md), no kinetic-energy criterion. Scaled with the
+  velocity and time scales, far below the compaction speed but above the residual jitter of a
+  jammed packing (piston jitter 10⁻⁵…10⁻³). compacta's default speed 10⁻⁴ is never met at high
+  stress and is met at low stress before the piston has started. The particles must carry the
+  piston load within 25 % over the window (STUDY_BALANCE below).
 - max_time: a run that creeps on longer stops with status "time_limit" (kept and flagged).
 """
 
@@ -37,8 +41,11 @@ import numpy as np
 
 from .. import data, runs, scenario_toml
 
-DT0 = 5e-3  # Δt at σ̃ ≤ 1 [time]
-TOLERANCE = 1e-4
+DT0 = 1e-2  # shock Δt at σ̃ = 1 [time]
+DT_LOW_CAP = 2.0  # below σ̃ = 1/DT_LOW_CAP², Δt stays at DT_LOW_CAP · DT0 (module text)
+TOLERANCE = 1e-3  # solver ε of the shocks, V_min and σ̃ → ∞ runs
+SLOW_DT = 5e-3  # Δt of the strain-controlled and quasi-static studies [time]
+SLOW_TOLERANCE = 1e-4  # ε of the strain-controlled and quasi-static studies
 MU, MU_R, D_C = 0.3, 0.1, 1e-3
 NU_BALLISTIC = 0.32  # typical solid fraction of a ballistic deposit, for size estimates
 
@@ -67,7 +74,8 @@ STUDY_BALANCE = {"rest_converged": False, "rest_stress_tolerance": 0.25}
 
 
 def time_step(sigma: float, dt0: float = DT0) -> float:
-    return dt0 * min(1.0, sigma**-0.5)
+    """Shock time step at σ̃ (module text): v·Δt fixed above σ̃ = 1/4, Δt ≤ 2 Δt_0 below."""
+    return dt0 * min(DT_LOW_CAP, sigma**-0.5)
 
 
 def rest_settings(sigma: float) -> dict[str, float]:
@@ -142,10 +150,12 @@ def vmin_rest_settings(sigma: float) -> dict[str, float]:
     }
 
 
-def vmin(packing: dict[str, Any], max_time: float, sigma: float = VMIN_STRESS, dt0: float = DT0):
+def vmin(packing: dict[str, Any], max_time: float, sigma: float = VMIN_STRESS,
+         dt0: float = SLOW_DT):
     """V_min run (cohesion and rolling friction off): without cohesion there is no stress
-    scale, so σ̃ only sets the speed; the run keeps Δt_0 (an effective time step √σ̃ larger
-    than at σ̃ = 1) and stops on the piston speed (vmin_rest_settings)."""
+    scale, so σ̃ only sets the speed; the run keeps Δt = SLOW_DT (at σ̃ = 10 the step of
+    1.6·10⁻² at σ̃ = 1; the convergence study checks Δt/2 and ε/100) and stops on the piston
+    speed (vmin_rest_settings)."""
     return scenario_toml.merge(
         PHYSICS,
         packing,

@@ -1,11 +1,12 @@
 """Convergence in the time step and the solver tolerance (PHYSICS.md §5).
 
-One packing size is shock-compacted at a low, a middle and a high σ̃, each with the time step
-Δt = f · Δt(σ̃) for f = 2, 1, 1/2, 1/4 (Δt(σ̃) the study rule, common.time_step) and with the
-tolerance ε = 10⁻³, 10⁻⁴ (the default), 10⁻⁵ at f = 1; a fixed Δt = Δt_0 at the high stress
-tests the rule itself. Small packings react to any change of the numerics like to a change of
-seed, so every setting is run for several seeds and the mean Ẽ is compared with the seed
-scatter. ν_max comes from one V_min run per seed at the default settings.
+One packing size (N = 242, the paper's system A) is shock-compacted at σ̃ = 10⁻³, 10⁻², 1 and
+10² (quick: 10⁻², 1, 10² at N = 60), each with the time step Δt = f · Δt(σ̃) for f = 2, 1, 1/2
+(Δt(σ̃) the study rule, common.time_step) and with the tolerance ε = 10⁻³ (the default), 10⁻⁴,
+10⁻⁵ at f = 1; a fixed Δt = Δt_0 at the high stress tests the rule itself. Small packings react
+to any change of the numerics like to a change of seed, so every setting is run for several
+seeds and the changes are paired by seed. ν_max comes from one V_min run per seed at the
+default settings; the V_min run itself is repeated at Δt/2 and ε/100.
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ def settings(quick: bool) -> dict:
         "aspect_ratio": 1.0,
         "mass_ratio": 0.5,
         "seeds": [1, 2, 3] if quick else [1, 2, 3, 4, 5],
-        "stresses": [1e-2, 1.0, 100.0],
-        "dt_factors": [2.0, 1.0, 0.5] if quick else [2.0, 1.0, 0.5, 0.25],
+        "stresses": [1e-2, 1.0, 100.0] if quick else [1e-3, 1e-2, 1.0, 100.0],
+        "dt_factors": [2.0, 1.0, 0.5],
         "tolerances": [1e-3, 1e-4, 1e-5],
     }
 
@@ -62,6 +63,13 @@ def plan(quick: bool) -> list[RunSpec]:
                                        "variant": name}))
         specs.append(RunSpec(f"s{seed}_vmin", common.vmin(packing, tmax), cost=3 * s["count"],
                              meta={"seed": seed, "kind": "vmin"}))
+        # ν_max itself at Δt/2 and ε/100 (it enters every Ẽ).
+        for name, over in (("dt0.5", {"time_step": 0.5 * common.SLOW_DT}),
+                           (f"eps{min(s['tolerances']):g}", {"tolerance": min(s["tolerances"])})):
+            specs.append(RunSpec(f"s{seed}_vmin_{name}",
+                                 scenario_toml.merge(common.vmin(packing, tmax), {"solver": over}),
+                                 cost=6 * s["count"],
+                                 meta={"seed": seed, "kind": "vmin_variant", "variant": name}))
     return specs
 
 
@@ -80,7 +88,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
              for seed in s["seeds"] if (r := loaded.get(f"s{seed}_vmin"))}
     table = {}  # variant → list of (seed, Ẽ, status, wall)
     for spec in specs:
-        if spec.meta.get("kind") == "vmin" or spec.id not in loaded:
+        if spec.meta.get("kind") in ("vmin", "vmin_variant") or spec.id not in loaded:
             continue
         seed = spec.meta["seed"]
         if seed not in numax:
@@ -145,12 +153,31 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
             checks.append({"sigma": x, "variant": other, "pairs": len(pairs), "change": d,
                            "error": dsem, "relative": d / m_ref if m_ref else math.nan,
                            "sd_seeds": stats[f"{sid}_dt1"]["E_sd"]})
-    rep.add("Change of Ẽ from the default settings (Δt(σ̃), ε = 10⁻⁴) to the finest Δt and ε "
+    rep.add("Change of Ẽ from the default settings (Δt(σ̃), ε = 10⁻³) to the finest Δt and ε "
             "and to a fixed Δt_0, paired by seed (same packing); compared with the seed-to-seed "
             "standard deviation of Ẽ at the default settings:", "")
     rep.table(["σ̃", "variant", "seeds", "mean ΔẼ ± sem", "relative", "seed sd of Ẽ"],
               [[f"{c['sigma']:g}", c["variant"], c["pairs"], fmt(c["change"], c["error"]),
                 f"{100 * c['relative']:+.1f} %", f"{c['sd_seeds']:.3g}"] for c in checks])
+    # ν_max (V_min) at Δt/2 and ε/100, paired by seed: it enters every Ẽ.
+    numax_sd = float(np.std(list(numax.values()), ddof=1)) if len(numax) > 1 else math.nan
+    vrows = []
+    for spec in specs:
+        if spec.meta.get("kind") != "vmin_variant" or spec.meta["seed"] != s["seeds"][0]:
+            continue
+        name = spec.meta["variant"]
+        pairs = [(numax[sd], float(r.summary["final"].get("nu_max") or r.nu))
+                 for sd in s["seeds"] if sd in numax and (r := loaded.get(f"s{sd}_vmin_{name}"))]
+        d, dsd, dsem = fits.mean_sd_sem([b - a for a, b in pairs])
+        checks.append({"sigma": math.nan, "variant": f"vmin_{name}", "pairs": len(pairs),
+                       "change": d, "error": dsem, "relative": d / float(np.mean(
+                           [a for a, _ in pairs])) if pairs else math.nan,
+                       "sd_seeds": numax_sd, "observable": "nu_max"})
+        vrows.append([f"V_min {name}", len(pairs), fmt(d, dsem), f"{numax_sd:.3g}"])
+    if vrows:
+        rep.add("Change of ν_max (V_min) from the default settings, paired by seed, against the "
+                "seed-to-seed standard deviation of ν_max:", "")
+        rep.table(["variant", "seeds", "mean Δν_max ± sem", "seed sd of ν_max"], vrows)
     finite = [c for c in checks if np.isfinite(c["change"])]
     ok = all(abs(c["change"]) <= 2 * (c["error"] if np.isfinite(c["error"]) else 0)
              or abs(c["change"]) <= 0.5 * c["sd_seeds"] for c in finite)

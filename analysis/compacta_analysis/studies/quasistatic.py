@@ -62,7 +62,7 @@ def plan(quick: bool) -> list[RunSpec]:
                     "rest_time": 10.0,
                     **common.STUDY_BALANCE,
                 },
-                "solver": {"time_step": common.DT0},
+                "solver": {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE},
                 "output": {"series_interval": 1.0, "profile_interval": 0.0},
             },
         )

@@ -54,7 +54,7 @@ def plan(quick: bool) -> list[RunSpec]:
                         "max_stress": s["max_stress"],
                         "max_time": 2.0 * h / v,
                     },
-                    "solver": {"time_step": common.DT0},
+                    "solver": {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE},
                     "output": {"series_interval": 0.1, "profile_interval": 0.0},
                 },
             )

@@ -51,7 +51,7 @@ def plan(quick: bool) -> list[RunSpec]:
     # must agree to rounding (amplified by the chaotic dynamics).
     specs += [
         RunSpec(f"vmin_{common.sigma_id(x)}_dtscaled",
-                common.vmin(packing, tmax, sigma=x, dt0=common.DT0 / x**0.5),
+                common.vmin(packing, tmax, sigma=x, dt0=common.SLOW_DT / x**0.5),
                 cost=3 * s["count"] * x**0.5, meta={"kind": "vmin", "sigma": x, "dt": "scaled"})
         for x in s["vmin_stresses"] if x != 1.0
     ]

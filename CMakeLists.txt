@@ -9,6 +9,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(COMPACTA_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(COMPACTA_BUILD_TESTS "Build the tests" ON)
 option(COMPACTA_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+# The Python module `compacta` (python/, pybind11 from Debian, for Debian's /usr/bin/python3):
+# built by the optimised build, not by the sanitizer build (a sanitized extension would need
+# the sanitizer runtime preloaded into the interpreter).
+option(COMPACTA_BUILD_PYTHON "Build the Python module (python/)" ON)
+if(COMPACTA_SANITIZE)
+  set(COMPACTA_BUILD_PYTHON OFF)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 
@@ -25,6 +32,10 @@ if(COMPACTA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(COMPACTA_BUILD_PYTHON)
+  # The module links the engine and run libraries into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 add_subdirectory(src)
 add_subdirectory(scenes)
 add_subdirectory(run)
@@ -33,6 +44,9 @@ add_subdirectory(apps)
 if(COMPACTA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(COMPACTA_BUILD_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it adds the Python tests
 endif()
 
 # libFuzzer targets for the scenario parser and the checkpoint reader (fuzz/), built by

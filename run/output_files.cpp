@@ -113,10 +113,10 @@ void OutputFiles::write_profile(const World& world, const scenes::CompactionBox&
 
 void OutputFiles::write_level(int level, double sigma_tilde, const Measurement& m, bool at_rest,
                               const Scenario& s) {
-  const double k = s.packing.radius / s.particles.cohesion_force;
   std::fprintf(levels_, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", level,
-               sigma_tilde, m.time, m.nu, m.volume_excess, m.sigma_xx * k, m.sigma_yy * k,
-               m.sigma_piston * k, m.z, m.z_no_rattlers, at_rest ? 1 : 0);
+               sigma_tilde, m.time, m.nu, m.volume_excess, sigma_tilde_of(s, m.sigma_xx),
+               sigma_tilde_of(s, m.sigma_yy), sigma_tilde_of(s, m.sigma_piston), m.z,
+               m.z_no_rattlers, at_rest ? 1 : 0);
   std::fflush(levels_);
 }
 

@@ -33,11 +33,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// σ̃ → σ: σ = σ̃ F_c / r^(d−1), d = 2 (paper Eq. 3).
-double stress_of(const Scenario& s, double sigma_tilde) {
-  return sigma_tilde * s.particles.cohesion_force / s.packing.radius;
-}
-
 double level_stress_tilde(const Scenario& s, int level) {
   const auto& p = s.protocol;
   if (p.levels <= 1) return p.stress_start;
@@ -83,6 +78,15 @@ class Run {
   void write_checkpoint();
   void read_checkpoint();
   void write_summary(const char* status);
+  RunStep step_report(bool last) const {
+    return {.step = st_.step,
+            .time = world_->time(),
+            .floor = st_.floor,
+            .piston = st_.piston,
+            .sigma_tilde_applied = sigma_tilde_of(s_, st_.applied_stress),
+            .level = st_.level,
+            .last = last};
+  }
   void log_progress(bool force);
   void open_outputs(bool append);
   void flush_outputs();
@@ -110,7 +114,7 @@ void Run::begin_protocol() {
   switch (p.kind) {
     case ProtocolKind::shock:
     case ProtocolKind::vmin:
-      st_.applied_stress = stress_of(s_, p.stress);
+      st_.applied_stress = sigma_of(s_, p.stress);
       world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
       break;
     case ProtocolKind::strain:
@@ -118,7 +122,7 @@ void Run::begin_protocol() {
       world_->set_piston_velocity(piston, -p.velocity);
       break;
     case ProtocolKind::quasistatic:
-      st_.applied_stress = stress_of(s_, level_stress_tilde(s_, 0));
+      st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, 0));
       world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
       break;
   }
@@ -289,6 +293,10 @@ int Run::loop() {
     if (png_every && st_.step % png_every == 0) write_frame_picture();
     if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
     log_progress(false);
+    if (o_.on_step && !o_.on_step(*world_, step_report(!running))) {
+      flush_outputs();
+      return kRunAborted;
+    }
     if (o_.abort_after_steps >= 0 &&
         steps_this_session_ >= static_cast<std::uint64_t>(o_.abort_after_steps)) {
       return kRunAborted;  // as if killed: no final outputs, files as they are
@@ -364,8 +372,7 @@ bool Run::step_protocol() {
       }
       return true;
     case ProtocolKind::strain: {
-      const double sigma_tilde_y =
-          piston_contact_stress(*world_, box_) * s_.packing.radius / s_.particles.cohesion_force;
+      const double sigma_tilde_y = sigma_tilde_of(s_, piston_contact_stress(*world_, box_));
       if (nu >= p.final_solid_fraction || sigma_tilde_y >= p.max_stress || out_of_time) {
         st_.finished = out_of_time ? 2 : 1;
         return false;
@@ -385,7 +392,7 @@ bool Run::step_protocol() {
         }
         st_.level_start_step = st_.step;
         st_.rest = {};
-        st_.applied_stress = stress_of(s_, level_stress_tilde(s_, st_.level));
+        st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, st_.level));
         world_->set_piston_force(box_.piston, st_.applied_stress * world_->settings().period_x);
         return true;
       }
@@ -408,7 +415,7 @@ void Run::write_series_row() {
   row.step = st_.step;
   row.m = m;
   row.applied_stress = st_.applied_stress;
-  row.stress_scale = s_.packing.radius / s_.particles.cohesion_force;
+  row.stress_scale = stress_scale(s_);
   row.piston_work = st_.piston_work;
   row.gravity_work = st_.gravity_work;
   row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
@@ -503,7 +510,6 @@ void Run::read_checkpoint() {
 void Run::write_summary(const char* status) {
   const Measurement m = measure(*world_, box_, nu_max_);
   const RunStats& r = world_->run_stats();
-  const double scale = s_.packing.radius / s_.particles.cohesion_force;
   nlohmann::ordered_json j;
   j["compacta_version"] = version();
   j["status"] = status;
@@ -529,12 +535,12 @@ void Run::write_summary(const char* status) {
   f["volume_excess"] = m.volume_excess >= 0 ? nlohmann::ordered_json(m.volume_excess) : nullptr;
   f["nu_max"] = nu_max_ > 0 ? nlohmann::ordered_json(nu_max_) : nullptr;
   f["sigma_applied"] = st_.applied_stress;
-  f["sigma_tilde_applied"] = st_.applied_stress * scale;
+  f["sigma_tilde_applied"] = sigma_tilde_of(s_, st_.applied_stress);
   f["sigma_x"] = m.sigma_xx;
   f["sigma_y"] = m.sigma_yy;
-  f["sigma_tilde_x"] = m.sigma_xx * scale;
-  f["sigma_tilde_y"] = m.sigma_yy * scale;
-  f["sigma_tilde_piston"] = m.sigma_piston * scale;
+  f["sigma_tilde_x"] = sigma_tilde_of(s_, m.sigma_xx);
+  f["sigma_tilde_y"] = sigma_tilde_of(s_, m.sigma_yy);
+  f["sigma_tilde_piston"] = sigma_tilde_of(s_, m.sigma_piston);
   // σ on the piston over the load it must carry at rest (1 when balanced; null without load).
   f["piston_balance"] =
       piston_load() > 0 ? nlohmann::ordered_json(m.sigma_piston / piston_load()) : nullptr;

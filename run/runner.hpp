@@ -3,12 +3,27 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 
 #include "scenario.hpp"
 
 namespace compacta {
+
+class World;
+
+// What an observer of a run (RunOptions::on_step, the Python module's callbacks) sees after each
+// step, its outputs written.
+struct RunStep {
+  std::uint64_t step = 0;            // steps since the run began [1]
+  double time = 0.0;                 // [time]
+  std::uint32_t floor = 0;           // body index of the floor
+  std::uint32_t piston = 0;          // body index of the piston
+  double sigma_tilde_applied = 0.0;  // σ̃ = σ r/F_c the protocol applies now [1]
+  int level = 0;                     // quasi-static level
+  bool last = false;                 // the protocol has ended: no step follows
+};
 
 struct RunOptions {
   std::string out_dir;
@@ -21,6 +36,10 @@ struct RunOptions {
   // this step, to exercise the divergence handling. < 0: off.
   std::int64_t fault_at_step = -1;
   double fault_velocity = std::numeric_limits<double>::quiet_NaN();
+  // Called after every step with the world and the step's report; the world is only to be
+  // read. Returning false stops the run there as abort_after_steps does (kRunAborted, the
+  // folder resumable). An exception thrown by it leaves run_scenario unchanged.
+  std::function<bool(const World&, const RunStep&)> on_step;
 };
 
 // Exit status of a run.

@@ -113,4 +113,16 @@ struct Scenario {
   std::map<std::string, int> key_lines;  // line of each key set in the file (not a key)
 };
 
+// The scenario's stress unit (paper Eq. 3, d = 2): σ̃ = σ r/F_c, with r = packing.radius and
+// F_c = particles.cohesion_force. Every σ ↔ σ̃ of run/ goes through these three.
+inline double stress_scale(const Scenario& s) {
+  return s.packing.radius / s.particles.cohesion_force;  // r/F_c [length/force]
+}
+inline double sigma_tilde_of(const Scenario& s, double sigma) {
+  return sigma * stress_scale(s);
+}
+inline double sigma_of(const Scenario& s, double sigma_tilde) {
+  return sigma_tilde * s.particles.cohesion_force / s.packing.radius;
+}
+
 }  // namespace compacta

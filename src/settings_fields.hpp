@@ -1,0 +1,150 @@
+// The one list of the engine's settings fields (settings.hpp): for every field of Material,
+// SolverSettings and WorldSettings its name, unit, meaning, range and the scenario key that sets
+// it (or why none does). The Python module's properties and docstrings are generated from it
+// (python/compacta_module.cpp), the settings listing (`compacta settings`) prints it, and
+// tests/test_settings_fields.cpp fails when a struct field is missing here or names a scenario
+// key that does not exist. Defaults are not restated: they are read from a default-constructed
+// struct.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <tuple>
+
+#include "settings.hpp"
+
+namespace compacta {
+
+// One field of settings struct S of type T. lo/hi: the accepted range (numbers; ±inf none).
+// key: the scenario key that sets the field, "" where the scenario sets it otherwise; note:
+// how the scenario sets it then, or why it has no key.
+template <class S, class T>
+struct SettingsField {
+  const char* name;
+  T S::*member;
+  const char* unit;  // "1" dimensionless, "-" not a number
+  const char* help;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  const char* key = "";
+  const char* note = "";
+};
+
+namespace settings_detail {
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+// The keys of a scenario Material are under particles., floor. or piston_wall.; `key` holds
+// the part after the prefix.
+inline constexpr auto material_fields = std::make_tuple(
+    SettingsField<Material, double>{"friction", &Material::friction, "1",
+                                    "Coulomb friction coefficient mu: |R_t| <= mu (R_n + F_c)", 0.0,
+                                    1e4, "friction"},
+    SettingsField<Material, double>{
+        "rolling_friction", &Material::rolling_friction, "1",
+        "rolling friction coefficient mu_r: |T_r| <= mu_r rbar (R_n + F_c) (law load)", 0.0, 1e4,
+        "rolling_friction"},
+    SettingsField<Material, double>{"torsion_friction", &Material::torsion_friction, "1",
+                                    "torsion friction coefficient mu_o (3D only)", 0.0, 1e4, "",
+                                    "no key: the 2D engine has no torsion"},
+    SettingsField<Material, double>{
+        "cohesion_force", &Material::cohesion_force, "force",
+        "tensile strength F_c of a neck (0: no cohesion); the force unit of sigma~", 0.0,
+        settings_detail::kInf, "cohesion_force"},
+    SettingsField<Material, double>{"cohesion_range", &Material::cohesion_range, "length",
+                                    "gap d_c at which a neck breaks", 0.0, settings_detail::kInf,
+                                    "cohesion_range"},
+    SettingsField<Material, RollingLaw>{
+        "rolling_law", &Material::rolling_law, "-",
+        "normal force of the rolling threshold: load (R_n + F_c) or neck (min(R_n + F_c, F_c) "
+        "on necked contacts only)",
+        0, 0, "rolling_law"});
+
+inline constexpr auto solver_fields = std::make_tuple(
+    SettingsField<SolverSettings, double>{
+        "tolerance", &SolverSettings::tolerance, "1",
+        "epsilon: a step's sweeps stop when sum|dR| / sum|R| over a sweep is below it", 1e-15, 1.0,
+        "solver.tolerance"},
+    SettingsField<SolverSettings, int>{
+        "max_sweeps", &SolverSettings::max_sweeps, "1",
+        "cap on the sweeps of one step; a step that reaches it is counted", 1, 1e8,
+        "solver.max_sweeps"},
+    SettingsField<SolverSettings, int>{"min_sweeps", &SolverSettings::min_sweeps, "1",
+                                       "sweeps done before the stopping rule is tested", 1, 1e8, "",
+                                       "no scenario key yet"},
+    SettingsField<SolverSettings, bool>{"warm_start", &SolverSettings::warm_start, "-",
+                                        "start each step from the last step's impulses of the "
+                                        "pairs that persist",
+                                        0, 0, "solver.warm_start"},
+    SettingsField<SolverSettings, SweepOrder>{"order", &SolverSettings::order, "-",
+                                              "order in which a sweep visits the contacts", 0, 0,
+                                              "solver.order"},
+    SettingsField<SolverSettings, std::uint64_t>{
+        "seed", &SolverSettings::seed, "1",
+        "seed of the sweep order, apart from the packing's (scenario: 0 takes the scenario "
+        "seed)",
+        0, 9.0e15, "solver.seed"},
+    SettingsField<SolverSettings, SolverMethod>{
+        "method", &SolverSettings::method, "-",
+        "sequential (one thread) or strips (Gauss-Seidel in strips, parallel)", 0, 0,
+        "solver.method"},
+    SettingsField<SolverSettings, SolverAcceleration>{
+        "acceleration", &SolverSettings::acceleration, "-",
+        "acceleration of the sweeps: none, anderson or tresca (the same solutions)", 0, 0,
+        "solver.acceleration"},
+    SettingsField<SolverSettings, int>{"anderson_depth", &SolverSettings::anderson_depth, "1",
+                                       "sweeps mixed by Anderson acceleration", 1, 64,
+                                       "solver.anderson_depth"},
+    SettingsField<SolverSettings, int>{"tresca_sweeps", &SolverSettings::tresca_sweeps, "1",
+                                       "tresca: cap on the sweeps of one frozen-threshold problem",
+                                       1, 1e8, "", "no scenario key yet"},
+    SettingsField<SolverSettings, bool>{
+        "law_residual", &SolverSettings::law_residual, "-",
+        "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0, "",
+        "no scenario key yet"},
+    SettingsField<SolverSettings, int>{
+        "threads", &SolverSettings::threads, "1",
+        "threads of the strips sweep (the same bits for every count)", 1, 1024, "solver.threads"},
+    SettingsField<SolverSettings, int>{
+        "strip_rows", &SolverSettings::strip_rows, "1",
+        "strips: rows at least in each strip of the parallel sweep (the visiting order)", 1, 1e9,
+        "", "no scenario key yet"},
+    SettingsField<SolverSettings, int>{
+        "rows_per_thread", &SolverSettings::rows_per_thread, "1",
+        "strips: contact rows at least per thread (fewer threads on small problems)", 1, 1e9, "",
+        "no scenario key yet"});
+
+inline constexpr auto world_fields = std::make_tuple(
+    SettingsField<WorldSettings, double>{"time_step", &WorldSettings::time_step, "time",
+                                         "time step dt of implicit Euler", 0.0,
+                                         settings_detail::kInf, "solver.time_step"},
+    SettingsField<WorldSettings, Vec2>{
+        "gravity", &WorldSettings::gravity, "length/time^2",
+        "gravitational acceleration g, any direction (none by default)", 0, 0, "gravity",
+        "the scenario key is g along -y"},
+    SettingsField<WorldSettings, bool>{
+        "periodic_x", &WorldSettings::periodic_x, "-",
+        "periodic boundary in x: positions wrapped into [0, period_x), minimum image", 0, 0, "",
+        "scenarios are always periodic in x"},
+    SettingsField<WorldSettings, double>{"period_x", &WorldSettings::period_x, "length",
+                                         "period L_x; must exceed twice the largest pair reach",
+                                         0.0, settings_detail::kInf, "box.period_x",
+                                         "or from box.aspect_ratio"},
+    SettingsField<WorldSettings, Material>{"particle_material", &WorldSettings::particle_material,
+                                           "-",
+                                           "particle-particle contact law (walls carry their own)",
+                                           0, 0, "particles", "the keys particles.*"},
+    SettingsField<WorldSettings, NeckFormation>{
+        "neck_formation", &WorldSettings::neck_formation, "-",
+        "when a pair acquires its neck: on_contact (when it touches) or within_range (gap < "
+        "d_c)",
+        0, 0, "", "no scenario key yet"},
+    SettingsField<WorldSettings, double>{
+        "alert_distance", &WorldSettings::alert_distance, "length",
+        "lower bound of the per-pair alert distance (docs/physics.md, M3)", 0.0,
+        settings_detail::kInf, "solver.alert_distance", "the scenario key is in particle radii"},
+    SettingsField<WorldSettings, SolverSettings>{"solver", &WorldSettings::solver, "-",
+                                                 "the contact solver (SolverSettings)", 0, 0,
+                                                 "solver", "the keys solver.*"});
+
+}  // namespace compacta

@@ -1,6 +1,7 @@
 // compacta: the command line. `compacta run SCENARIO.toml --out DIR`, `compacta run --resume DIR`,
-// `compacta check SCENARIO.toml`. The scenario keys listed by --help come from the same list the
-// parser uses (run/scenario_keys.cpp).
+// `compacta check SCENARIO.toml`, `compacta settings`. The scenario keys listed by --help come
+// from the same list the parser uses (run/scenario_keys.cpp); the engine settings listed by
+// `compacta settings` from src/settings_fields.hpp.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "runner.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
+#include "settings_listing.hpp"
 #include "setup_check.hpp"
 #include "version.hpp"
 
@@ -73,6 +75,8 @@ int main(int argc, char** argv) {
   std::string check_path;
   auto* check = app.add_subcommand("check", "validate a scenario without running it");
   check->add_option("scenario", check_path, "scenario file (TOML)")->required();
+  auto* settings = app.add_subcommand(
+      "settings", "list every engine setting: type, unit, default, range, scenario key");
   app.footer(keys);
 
   try {
@@ -83,6 +87,10 @@ int main(int argc, char** argv) {
   try {
     if (study->parsed()) {
       return run_study(study->remaining());
+    }
+    if (settings->parsed()) {
+      std::printf("%s", describe_engine_settings().c_str());
+      return 0;
     }
     if (check->parsed()) {
       // Everything `run` checks, packing files and the packing itself included.

@@ -38,7 +38,7 @@ ShockScene make_shock_scene(const Scenario& s) {
   scene.world = std::make_unique<World>(ws);
   scene.box = place_packing(*scene.world, s, packing);
   // Shock: the full stress σ = σ̃ F_c / r on the piston from t = 0 (paper Eq. 3, 2D).
-  const double sigma = s.protocol.stress * s.particles.cohesion_force / s.packing.radius;
+  const double sigma = sigma_of(s, s.protocol.stress);
   scene.world->set_piston_force(scene.box.piston, sigma * packing.period_x);
   return scene;
 }
@@ -47,7 +47,7 @@ bool RestDetector::at_rest(const ShockScene& scene) {
   const World& w = *scene.world;
   const double n = static_cast<double>(scene.box.disks.size());
   // The load of a shock: the applied stress (no gravity in this scene).
-  const double load = s_.protocol.stress * s_.particles.cohesion_force / s_.packing.radius;
+  const double load = sigma_of(s_, s_.protocol.stress);
   const RestSample x{.piston_y = w.position(scene.box.piston).y,
                      .piston_vy = w.velocity(scene.box.piston).y,
                      .kinetic = packing_kinetic_energy(w, scene.box) / n,

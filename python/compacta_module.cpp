@@ -11,8 +11,10 @@
 #include <toml++/toml.h>
 #include <cstddef>
 #include <deque>
+#include <iterator>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "measure.hpp"
@@ -86,7 +88,10 @@ void bind_fields(py::class_<S>& cls, const Tuple& fields, const std::string& key
               const std::string def = py::repr(py::cast(defaults.*(f.member)));
               std::string doc = std::string(f.help) + " [" + f.unit + "], default " + def +
                                 range_text(f.lo, f.hi) + ".";
-              if (*f.key) {
+              using T = std::remove_cvref_t<decltype(defaults.*(f.member))>;
+              if (*f.key && std::is_class_v<T> && !std::is_same_v<T, Vec2>) {
+                doc += std::string(" Scenario keys: ") + f.key + ".*.";
+              } else if (*f.key) {
                 doc += " Scenario key: " + key_prefix + f.key;
                 doc += *f.note ? std::string(" (") + f.note + ")." : std::string(".");
               } else if (*f.note) {
@@ -137,6 +142,15 @@ std::string repr_fields(const S& s, const char* name, const auto& fields) {
       },
       fields);
   return out + ")";
+}
+
+// An engine enum with the names of settings_fields.hpp.
+template <class E>
+void bind_enum(py::module_& m, const char* name, const char* doc) {
+  py::enum_<E> e(m, name, doc);
+  for (std::size_t i = 0; i < std::size(EnumNames<E>::names); ++i) {
+    e.value(EnumNames<E>::names[i], static_cast<E>(i));
+  }
 }
 
 BodyId body(const World& w, std::uint32_t index) {
@@ -314,24 +328,18 @@ PYBIND11_MODULE(_core, m) {
 
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
 
-  py::enum_<RollingLaw>(m, "RollingLaw", "which normal force bounds the rolling torque (M8, M8b)")
-      .value("load", RollingLaw::load, "|T_r| <= mu_r rbar (R_n + F_c)")
-      .value("neck", RollingLaw::neck, "|T_r| <= mu_r rbar min(R_n + F_c, F_c) on necked contacts");
-  py::enum_<NeckFormation>(m, "NeckFormation", "when a pair acquires the neck that carries F_c")
-      .value("on_contact", NeckFormation::on_contact, "when the pair touches under compression")
-      .value("within_range", NeckFormation::within_range, "every pair with gap below d_c");
-  py::enum_<SweepOrder>(m, "SweepOrder", "order in which a Gauss-Seidel sweep visits the rows")
-      .value("random_each_sweep", SweepOrder::random_each_sweep)
-      .value("random_each_step", SweepOrder::random_each_step)
-      .value("fixed", SweepOrder::fixed)
-      .value("symmetric_y", SweepOrder::symmetric_y);
-  py::enum_<SolverMethod>(m, "SolverMethod", "which sweep solves the contact problem")
-      .value("sequential", SolverMethod::sequential)
-      .value("strips", SolverMethod::strips);
-  py::enum_<SolverAcceleration>(m, "SolverAcceleration", "acceleration of the sweeps")
-      .value("none", SolverAcceleration::none)
-      .value("anderson", SolverAcceleration::anderson)
-      .value("tresca", SolverAcceleration::tresca);
+  bind_enum<RollingLaw>(m, "RollingLaw",
+                        "which normal force bounds the rolling torque: load |T_r| <= mu_r rbar "
+                        "(R_n + F_c) (M8), neck mu_r rbar min(R_n + F_c, F_c) on necked "
+                        "contacts only (M8b)");
+  bind_enum<NeckFormation>(m, "NeckFormation",
+                           "when a pair acquires the neck that carries F_c: on_contact (when it "
+                           "touches under compression) or within_range (every pair with gap "
+                           "below d_c)");
+  bind_enum<SweepOrder>(m, "SweepOrder", "order in which a Gauss-Seidel sweep visits the rows");
+  bind_enum<SolverMethod>(m, "SolverMethod", "which sweep solves the contact problem");
+  bind_enum<SolverAcceleration>(m, "SolverAcceleration",
+                                "acceleration of the sweeps (the same solutions)");
   py::enum_<PistonDrive>(m, "PistonDrive", "stress control (force) or strain control (velocity)")
       .value("force", PistonDrive::force)
       .value("velocity", PistonDrive::velocity);

@@ -16,6 +16,7 @@ WorldSettings world_settings(const Scenario& s, double period_x) {
   ws.periodic_x = true;
   ws.period_x = period_x;
   ws.particle_material = s.particles;
+  ws.neck_formation = s.neck_formation;
   if (s.protocol.kind == ProtocolKind::vmin) {
     // V_min (paper Sec. 2): cohesion and rolling friction off, Coulomb friction kept.
     ws.particle_material.cohesion_force = 0.0;

@@ -105,7 +105,8 @@ struct Scenario {
   // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
   // = solver_alert_distance × r) [r]
   double solver_alert_distance = 0.1;
-  double gravity = 0.0;  // g along −y [length/time²]
+  double gravity = 0.0;                                      // g along −y [length/time²]
+  NeckFormation neck_formation = NeckFormation::on_contact;  // WorldSettings::neck_formation
   OutputSpec output{};
   AnalysisSpec analysis{};
   std::string source_dir;                // directory of the scenario file (not a key)

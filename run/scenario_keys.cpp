@@ -3,8 +3,12 @@
 #include <toml++/toml.h>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
+#include <string_view>
 #include <utility>
+
+#include "settings_fields.hpp"
 
 namespace compacta {
 
@@ -131,6 +135,32 @@ ScenarioKey choice(std::string path, std::string help, F ref,
   return k;
 }
 
+// The choices of an engine enum, by the names of settings_fields.hpp.
+template <class E>
+std::vector<std::pair<std::string, E>> options_of() {
+  std::vector<std::pair<std::string, E>> options;
+  for (std::size_t i = 0; i < std::size(EnumNames<E>::names); ++i) {
+    options.emplace_back(EnumNames<E>::names[i], static_cast<E>(i));
+  }
+  return options;
+}
+
+// Meaning and range of an engine field (settings_fields.hpp), for the keys that set it as it is.
+struct FieldText {
+  std::string help;
+  double lo = 0.0, hi = 0.0;
+};
+template <class Tuple>
+FieldText field_text(const Tuple& fields, std::string_view name) {
+  FieldText t;
+  std::apply(
+      [&](const auto&... f) {
+        ((name == f.name ? (t = FieldText{f.help, f.lo, f.hi}, 0) : 0), ...);
+      },
+      fields);
+  return t;
+}
+
 // The keys of one Material, under `prefix`.
 template <class F>
 void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F ref) {
@@ -147,8 +177,7 @@ void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F 
       prefix + ".rolling_law",
       "normal force of the rolling threshold: load mu_r rbar (R_n + F_c), neck mu_r rbar "
       "min(R_n + F_c, F_c) on necked contacts only",
-      [=](Scenario& s) -> RollingLaw& { return ref(s).rolling_law; },
-      {{"load", RollingLaw::load}, {"neck", RollingLaw::neck}}));
+      [=](Scenario& s) -> RollingLaw& { return ref(s).rolling_law; }, options_of<RollingLaw>()));
   keys.push_back(real(prefix + ".cohesion_force", "force",
                       prefix == "particles"
                           ? "neck strength F_c (> 0: also the unit of sigma~ = sigma r / F_c)"
@@ -279,29 +308,48 @@ std::vector<ScenarioKey> make_keys() {
       [](Scenario& s) -> double& { return s.solver_alert_distance; }, 0.0, 100.0));
   k.push_back(boolean("solver.warm_start", "start from the last step's impulses",
                       [](Scenario& s) -> bool& { return s.solver.warm_start; }));
-  k.push_back(choice<SweepOrder>("solver.order", "order of the contacts in a sweep",
-                                 [](Scenario& s) -> SweepOrder& { return s.solver.order; },
-                                 {{"random_each_sweep", SweepOrder::random_each_sweep},
-                                  {"random_each_step", SweepOrder::random_each_step},
-                                  {"fixed", SweepOrder::fixed},
-                                  {"symmetric_y", SweepOrder::symmetric_y}}));
+  k.push_back(choice<SweepOrder>(
+      "solver.order", "order of the contacts in a sweep",
+      [](Scenario& s) -> SweepOrder& { return s.solver.order; }, options_of<SweepOrder>()));
   k.push_back(integer<std::uint64_t>(
       "solver.seed", "1", "seed of the sweep order (0: the scenario's seed)",
       [](Scenario& s) -> std::uint64_t& { return s.solver.seed; }, 0, 9.0e15));
   k.push_back(choice<SolverMethod>(
       "solver.method", "sequential (one thread) or strips (Gauss-Seidel in strips, parallel)",
-      [](Scenario& s) -> SolverMethod& { return s.solver.method; },
-      {{"sequential", SolverMethod::sequential}, {"strips", SolverMethod::strips}}));
+      [](Scenario& s) -> SolverMethod& { return s.solver.method; }, options_of<SolverMethod>()));
   k.push_back(choice<SolverAcceleration>(
-      "solver.acceleration", "acceleration of the sweeps: none or anderson (same solutions)",
+      "solver.acceleration",
+      "acceleration of the sweeps: none, anderson or tresca (same solutions)",
       [](Scenario& s) -> SolverAcceleration& { return s.solver.acceleration; },
-      {{"none", SolverAcceleration::none}, {"anderson", SolverAcceleration::anderson}}));
+      options_of<SolverAcceleration>()));
   k.push_back(integer<int>(
       "solver.anderson_depth", "1", "sweeps mixed by Anderson acceleration",
       [](Scenario& s) -> int& { return s.solver.anderson_depth; }, 1, 64));
   k.push_back(integer<int>(
       "solver.threads", "1", "threads of the strips solver (same results for any count)",
       [](Scenario& s) -> int& { return s.solver.threads; }, 1, 1024));
+  // Engine settings set as they are: meaning and range from settings_fields.hpp.
+  const auto min_sweeps = field_text(solver_fields, "min_sweeps");
+  k.push_back(integer<int>(
+      "solver.min_sweeps", "1", min_sweeps.help,
+      [](Scenario& s) -> int& { return s.solver.min_sweeps; }, min_sweeps.lo, min_sweeps.hi));
+  const auto tresca = field_text(solver_fields, "tresca_sweeps");
+  k.push_back(integer<int>(
+      "solver.tresca_sweeps", "1", tresca.help,
+      [](Scenario& s) -> int& { return s.solver.tresca_sweeps; }, tresca.lo, tresca.hi));
+  k.push_back(boolean("solver.law_residual", field_text(solver_fields, "law_residual").help,
+                      [](Scenario& s) -> bool& { return s.solver.law_residual; }));
+  const auto strip_rows = field_text(solver_fields, "strip_rows");
+  k.push_back(integer<int>(
+      "solver.strip_rows", "1", strip_rows.help,
+      [](Scenario& s) -> int& { return s.solver.strip_rows; }, strip_rows.lo, strip_rows.hi));
+  const auto per_thread = field_text(solver_fields, "rows_per_thread");
+  k.push_back(integer<int>(
+      "solver.rows_per_thread", "1", per_thread.help,
+      [](Scenario& s) -> int& { return s.solver.rows_per_thread; }, per_thread.lo, per_thread.hi));
+  k.push_back(choice<NeckFormation>(
+      "neck_formation", field_text(world_fields, "neck_formation").help,
+      [](Scenario& s) -> NeckFormation& { return s.neck_formation; }, options_of<NeckFormation>()));
   k.push_back(real("gravity", "length/time^2", "gravity along -y (0: none)",
                    [](Scenario& s) -> double& { return s.gravity; }));
   k.push_back(real(

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iterator>
 #include <limits>
 #include <tuple>
 
@@ -32,6 +33,45 @@ struct SettingsField {
 
 namespace settings_detail {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+// The names of the settings' enums, in the order of their values: the scenario keys' choices,
+// the settings listing and the Python enums use them.
+inline constexpr const char* kRollingLawNames[] = {"load", "neck"};
+inline constexpr const char* kNeckFormationNames[] = {"on_contact", "within_range"};
+inline constexpr const char* kSweepOrderNames[] = {"random_each_sweep", "random_each_step", "fixed",
+                                                   "symmetric_y"};
+inline constexpr const char* kSolverMethodNames[] = {"sequential", "strips"};
+inline constexpr const char* kSolverAccelerationNames[] = {"none", "anderson", "tresca"};
+
+template <class E>
+struct EnumNames;
+template <>
+struct EnumNames<RollingLaw> {
+  static constexpr auto& names = kRollingLawNames;
+};
+template <>
+struct EnumNames<NeckFormation> {
+  static constexpr auto& names = kNeckFormationNames;
+};
+template <>
+struct EnumNames<SweepOrder> {
+  static constexpr auto& names = kSweepOrderNames;
+};
+template <>
+struct EnumNames<SolverMethod> {
+  static constexpr auto& names = kSolverMethodNames;
+};
+template <>
+struct EnumNames<SolverAcceleration> {
+  static constexpr auto& names = kSolverAccelerationNames;
+};
+
+// The name of an enum value ("?" for a value outside the list).
+template <class E>
+const char* enum_name(E e) {
+  const auto i = static_cast<std::size_t>(e);
+  return i < std::size(EnumNames<E>::names) ? EnumNames<E>::names[i] : "?";
 }
 
 // The keys of a scenario Material are under particles., floor. or piston_wall.; `key` holds
@@ -70,8 +110,8 @@ inline constexpr auto solver_fields = std::make_tuple(
         "cap on the sweeps of one step; a step that reaches it is counted", 1, 1e8,
         "solver.max_sweeps"},
     SettingsField<SolverSettings, int>{"min_sweeps", &SolverSettings::min_sweeps, "1",
-                                       "sweeps done before the stopping rule is tested", 1, 1e8, "",
-                                       "no scenario key yet"},
+                                       "sweeps done before the stopping rule is tested", 1, 1e8,
+                                       "solver.min_sweeps"},
     SettingsField<SolverSettings, bool>{"warm_start", &SolverSettings::warm_start, "-",
                                         "start each step from the last step's impulses of the "
                                         "pairs that persist",
@@ -97,22 +137,22 @@ inline constexpr auto solver_fields = std::make_tuple(
                                        "solver.anderson_depth"},
     SettingsField<SolverSettings, int>{"tresca_sweeps", &SolverSettings::tresca_sweeps, "1",
                                        "tresca: cap on the sweeps of one frozen-threshold problem",
-                                       1, 1e8, "", "no scenario key yet"},
+                                       1, 1e8, "solver.tresca_sweeps"},
     SettingsField<SolverSettings, bool>{
         "law_residual", &SolverSettings::law_residual, "-",
-        "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0, "",
-        "no scenario key yet"},
+        "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0,
+        "solver.law_residual"},
     SettingsField<SolverSettings, int>{
         "threads", &SolverSettings::threads, "1",
         "threads of the strips sweep (the same bits for every count)", 1, 1024, "solver.threads"},
     SettingsField<SolverSettings, int>{
         "strip_rows", &SolverSettings::strip_rows, "1",
         "strips: rows at least in each strip of the parallel sweep (the visiting order)", 1, 1e9,
-        "", "no scenario key yet"},
+        "solver.strip_rows"},
     SettingsField<SolverSettings, int>{
         "rows_per_thread", &SolverSettings::rows_per_thread, "1",
-        "strips: contact rows at least per thread (fewer threads on small problems)", 1, 1e9, "",
-        "no scenario key yet"});
+        "strips: contact rows at least per thread (fewer threads on small problems)", 1, 1e9,
+        "solver.rows_per_thread"});
 
 inline constexpr auto world_fields = std::make_tuple(
     SettingsField<WorldSettings, double>{"time_step", &WorldSettings::time_step, "time",
@@ -130,21 +170,20 @@ inline constexpr auto world_fields = std::make_tuple(
                                          "period L_x; must exceed twice the largest pair reach",
                                          0.0, settings_detail::kInf, "box.period_x",
                                          "or from box.aspect_ratio"},
-    SettingsField<WorldSettings, Material>{"particle_material", &WorldSettings::particle_material,
-                                           "-",
-                                           "particle-particle contact law (walls carry their own)",
-                                           0, 0, "particles", "the keys particles.*"},
+    SettingsField<WorldSettings, Material>{
+        "particle_material", &WorldSettings::particle_material, "-",
+        "particle-particle contact law (walls carry their own)", 0, 0, "particles"},
     SettingsField<WorldSettings, NeckFormation>{
         "neck_formation", &WorldSettings::neck_formation, "-",
         "when a pair acquires its neck: on_contact (when it touches) or within_range (gap < "
         "d_c)",
-        0, 0, "", "no scenario key yet"},
+        0, 0, "neck_formation"},
     SettingsField<WorldSettings, double>{
         "alert_distance", &WorldSettings::alert_distance, "length",
         "lower bound of the per-pair alert distance (docs/physics.md, M3)", 0.0,
         settings_detail::kInf, "solver.alert_distance", "the scenario key is in particle radii"},
     SettingsField<WorldSettings, SolverSettings>{"solver", &WorldSettings::solver, "-",
                                                  "the contact solver (SolverSettings)", 0, 0,
-                                                 "solver", "the keys solver.*"});
+                                                 "solver"});
 
 }  // namespace compacta

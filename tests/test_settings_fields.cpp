@@ -1,0 +1,181 @@
+// The engine's settings are listed once (src/settings_fields.hpp): every field of Material,
+// SolverSettings and WorldSettings is in the list, every scenario key the list names exists, a
+// field without a key says why, and every key that sets its field as it is reaches the engine
+// (World settings of the scenario). A field added to a struct without a list entry, or a key
+// renamed, fails here.
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <type_traits>
+
+#include "packing_setup.hpp"
+#include "scenario_io.hpp"
+#include "scenario_keys.hpp"
+#include "settings_fields.hpp"
+#include "settings_listing.hpp"
+
+namespace compacta {
+namespace {
+
+// Converts to anything: counts the initialisers an aggregate takes, i.e. its fields.
+struct AnyField {
+  template <class T>
+  constexpr operator T() const {
+    return T{};
+  }
+};
+
+template <class T, class... A>
+constexpr std::size_t field_count() {
+  if constexpr (requires { T{A{}..., AnyField{}}; }) {
+    return field_count<T, A..., AnyField>();
+  } else {
+    return sizeof...(A);
+  }
+}
+
+TEST(SettingsFields, EveryFieldOfTheEngineSettingsStructsIsListed) {
+  static_assert(std::is_aggregate_v<Material> && std::is_aggregate_v<SolverSettings> &&
+                std::is_aggregate_v<WorldSettings>);
+  EXPECT_EQ(field_count<Material>(), std::tuple_size_v<decltype(material_fields)>);
+  EXPECT_EQ(field_count<SolverSettings>(), std::tuple_size_v<decltype(solver_fields)>);
+  EXPECT_EQ(field_count<WorldSettings>(), std::tuple_size_v<decltype(world_fields)>);
+}
+
+bool key_exists(const std::string& key) {
+  for (const ScenarioKey& k : scenario_keys()) {
+    // A field holding a struct names the table of its keys.
+    if (k.path == key || k.path.rfind(key + ".", 0) == 0) return true;
+  }
+  return false;
+}
+
+template <class Tuple>
+void expect_keys(const Tuple& fields, const std::string& prefix) {
+  std::apply(
+      [&](const auto&... f) {
+        (
+            [&] {
+              SCOPED_TRACE(f.name);
+              if (*f.key) {
+                EXPECT_TRUE(key_exists(prefix + f.key)) << prefix + f.key;
+              } else {
+                EXPECT_STRNE(f.note, "") << "a field without a scenario key says why";
+              }
+              EXPECT_STRNE(f.help, "");
+              EXPECT_STRNE(f.unit, "");
+            }(),
+            ...);
+      },
+      fields);
+}
+
+TEST(SettingsFields, EveryListedScenarioKeyExistsAndEveryFieldWithoutOneSaysWhy) {
+  for (const char* table : {"particles.", "floor.", "piston_wall."})
+    expect_keys(material_fields, table);
+  expect_keys(solver_fields, "");
+  expect_keys(world_fields, "");
+}
+
+// A value other than `base`, within [lo, hi], as TOML text.
+template <class T>
+std::string other_value(const T& base, double lo, double hi, T& value) {
+  std::ostringstream o;
+  o.precision(17);
+  if constexpr (std::is_same_v<T, bool>) {
+    value = !base;
+    o << (value ? "true" : "false");
+  } else if constexpr (std::is_enum_v<T>) {
+    const std::size_t n = std::size(EnumNames<T>::names);
+    value = static_cast<T>((static_cast<std::size_t>(base) + 1) % n);
+    o << '"' << enum_name(value) << '"';
+  } else if constexpr (std::is_floating_point_v<T>) {
+    value = base + 0.25 <= hi ? base + 0.25 : 0.5 * (base + lo);
+    o << value;
+  } else if constexpr (std::is_integral_v<T>) {
+    value = static_cast<double>(base) + 1 <= hi ? base + 1 : static_cast<T>(lo);
+    o << value;
+  }
+  return o.str();
+}
+
+// The TOML text that sets `key` ("table.name" or "name").
+std::string toml_setting(const std::string& key, const std::string& value) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return key + " = " + value + "\n";
+  return "[" + key.substr(0, dot) + "]\n" + key.substr(dot + 1) + " = " + value + "\n";
+}
+
+// For every field whose key sets it as it is (no note): a scenario that sets another value
+// gives the engine that value, and nothing else of the field's struct changes.
+template <class S, class Tuple, class Get>
+void expect_keys_reach_the_engine(const Tuple& fields, const std::string& prefix, Get get) {
+  const WorldSettings base = world_settings(Scenario{}, 10.0);
+  std::apply(
+      [&](const auto&... f) {
+        (
+            [&] {
+              using T = std::remove_cvref_t<decltype(get(base).*(f.member))>;
+              if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
+                if (!*f.key || *f.note) return;
+                SCOPED_TRACE(prefix + f.key);
+                T value{};
+                const std::string text = toml_setting(
+                    prefix + f.key, other_value(get(base).*(f.member), f.lo, f.hi, value));
+                const WorldSettings ws = world_settings(parse_scenario(text, "key.toml"), 10.0);
+                EXPECT_EQ(get(ws).*(f.member), value) << text;
+                EXPECT_NE(get(base).*(f.member), value);
+              }
+            }(),
+            ...);
+      },
+      fields);
+}
+
+TEST(SettingsFields, EveryKeyThatSetsAFieldAsItIsReachesTheEngine) {
+  expect_keys_reach_the_engine<Material>(
+      material_fields, "particles.",
+      [](const WorldSettings& ws) -> const Material& { return ws.particle_material; });
+  expect_keys_reach_the_engine<SolverSettings>(
+      solver_fields, "",
+      [](const WorldSettings& ws) -> const SolverSettings& { return ws.solver; });
+  expect_keys_reach_the_engine<WorldSettings>(
+      world_fields, "", [](const WorldSettings& ws) -> const WorldSettings& { return ws; });
+}
+
+TEST(SettingsFields, EnumNamesAreTheScenarioKeysChoices) {
+  // The scenario's choices of an engine enum are its names, in the order of its values.
+  for (const ScenarioKey& k : scenario_keys()) {
+    if (k.path == "solver.acceleration") {
+      EXPECT_EQ(k.type, "one of none|anderson|tresca");
+    }
+    if (k.path == "solver.order") {
+      EXPECT_EQ(k.type, "one of random_each_sweep|random_each_step|fixed|symmetric_y");
+    }
+  }
+  EXPECT_STREQ(enum_name(SolverAcceleration::tresca), "tresca");
+  EXPECT_STREQ(enum_name(NeckFormation::within_range), "within_range");
+  EXPECT_STREQ(enum_name(RollingLaw::neck), "neck");
+}
+
+// docs/settings.md holds the output of `compacta settings` between its ```text fences:
+// regenerate it (docs/settings.md says how) when the list changes.
+TEST(SettingsFields, DocsSettingsMdIsTheSettingsListing) {
+  std::ifstream in(std::string(COMPACTA_SOURCE_DIR) + "/docs/settings.md");
+  ASSERT_TRUE(in) << "docs/settings.md";
+  const std::string doc{std::istreambuf_iterator<char>(in), {}};
+  const std::string open = "```text\n";
+  const auto begin = doc.find(open);
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = doc.find("```", begin + open.size());
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(doc.substr(begin + open.size(), end - begin - open.size()), describe_engine_settings());
+}
+
+}  // namespace
+}  // namespace compacta

@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <iterator>
@@ -97,7 +98,27 @@ void bind_fields(py::class_<S>& cls, const Tuple& fields, const std::string& key
               } else if (*f.note) {
                 doc += std::string(" Scenario: ") + f.note + ".";
               }
-              cls.def_readwrite(f.name, f.member, keep(doc));
+              if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+                // Numbers outside the field's range are refused, as the scenario keys do.
+                const auto member = f.member;
+                const double lo = f.lo, hi = f.hi;
+                const std::string name = f.name;
+                cls.def_property(
+                    f.name, [member](const S& s) { return s.*member; },
+                    [member, lo, hi, name](S& s, T v) {
+                      const auto x = static_cast<double>(v);
+                      if (!(lo == 0.0 && hi == 0.0) && !(x >= lo && x <= hi)) {
+                        throw py::value_error(name + " = " + std::string(py::repr(py::cast(v))) +
+                                              " out of the" +
+                                              range_text(lo, hi).substr(std::min<std::size_t>(
+                                                  1, range_text(lo, hi).size())));
+                      }
+                      s.*member = v;
+                    },
+                    keep(doc));
+              } else {
+                cls.def_readwrite(f.name, f.member, keep(doc));
+              }
             }(),
             ...);
       },
@@ -416,7 +437,9 @@ PYBIND11_MODULE(_core, m) {
       .def("__len__", [](const ContactArrays& c) { return c.a.size(); });
 
   py::class_<World> world(m, "World", kWorldDoc);
-  world.def(py::init<const WorldSettings&>(), py::arg("settings") = WorldSettings{})
+  world
+      .def(py::init<const WorldSettings&>(),
+           py::arg_v("settings", WorldSettings{}, "WorldSettings()"))
       .def(
           "add_disk",
           [](World& w, Vec2 position, double radius, double density, Vec2 velocity,
@@ -441,7 +464,7 @@ PYBIND11_MODULE(_core, m) {
             return w.add_wall({.point = point, .normal = normal, .material = material}).index;
           },
           py::arg("point") = Vec2{}, py::arg("normal") = Vec2{0.0, 1.0},
-          py::arg("material") = Material{},
+          py::arg_v("material", Material{}, "Material()"),
           "adds a fixed infinite line through point [length] with unit normal pointing to the "
           "particles' side, with its wall-particle Material; returns its body index")
       .def(
@@ -460,7 +483,7 @@ PYBIND11_MODULE(_core, m) {
           },
           py::arg("y"), py::arg("mass") = 1.0, py::arg("drive") = PistonDrive::force,
           py::arg("force") = 0.0, py::arg("velocity") = 0.0, py::arg("feels_gravity") = true,
-          py::arg("material") = Material{},
+          py::arg_v("material", Material{}, "Material()"),
           "adds the piston: a horizontal wall at height y [length] of mass M_p [mass] pressing "
           "down (normal -y), driven by a downward force [force] or a vertical velocity "
           "[length/time]; returns its body index")

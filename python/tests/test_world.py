@@ -194,6 +194,17 @@ class Documentation(unittest.TestCase):
         with self.assertRaises(AttributeError):
             compacta.WorldSettings(time_stpe=1e-3)
 
+    def test_settings_outside_their_listed_range_are_refused(self):
+        # The ranges of engine_settings(), as the scenario keys check them.
+        with self.assertRaises(ValueError):
+            compacta.Material(friction=-0.1)
+        ws = compacta.WorldSettings()
+        for name, bad in (("threads", 0), ("anderson_depth", 65), ("tolerance", float("nan"))):
+            with self.assertRaises(ValueError, msg=name):
+                setattr(ws.solver, name, bad)
+        ws.solver.threads = 4
+        self.assertEqual(ws.solver.threads, 4)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -101,6 +101,17 @@ class Runs(unittest.TestCase):
         self.assertEqual(folder.summary["steps"], seen)
         self.assertEqual(len(folder.series["time"]), len(folder.series["nu"]))
 
+    def test_leaving_the_iteration_early_stops_the_run_and_resuming_gives_the_same_bits(self):
+        it = compacta.iter_run(self.scenario_file, self.out("break"))
+        for world, step in it:
+            if step.step == 5:
+                break
+        it.close()
+        self.assertFalse(os.path.exists(self.out("break") + "/summary.json"))
+        self.assertEqual(compacta.resume(self.out("break")).status, compacta.RUN_OK)
+        compacta.run(self.scenario_file, self.out("whole"))
+        self.assertEqual(read(self.out("whole") + "/series.csv"), read(self.out("break") + "/series.csv"))
+
     def test_an_exception_in_the_callback_reaches_the_caller(self):
         def fail(world, step):
             raise KeyError("from the callback")

@@ -10,7 +10,10 @@
 namespace compacta {
 
 // Solid fraction of ballistic deposits used to turn an aspect ratio into L_x (box.aspect_ratio):
-// the whole-deposit value measured for N ≈ 10³ (docs/packings.md).
+// the whole-deposit value measured for N ≈ 10³ (docs/packings.md). Python reads it as
+// compacta.BALLISTIC_SOLID_FRACTION. The studies' NU_BALLISTIC = 0.32
+// (analysis/compacta_analysis/studies/common.py, deposit heights for their time limits) is still
+// its own number: taking this one changes every study's max_time by √(0.32/0.33).
 inline constexpr double kBallisticSolidFraction = 0.33;
 
 // The engine settings of the scenario for a box of width period_x.

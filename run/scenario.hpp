@@ -105,12 +105,25 @@ struct Scenario {
   // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
   // = solver_alert_distance × r) [r]
   double solver_alert_distance = 0.1;
-  double gravity = 0.0;  // g along −y [length/time²]
+  double gravity = 0.0;                                      // g along −y [length/time²]
+  NeckFormation neck_formation = NeckFormation::on_contact;  // WorldSettings::neck_formation
   OutputSpec output{};
   AnalysisSpec analysis{};
   std::string source_dir;                // directory of the scenario file (not a key)
   std::string source_file;               // the scenario file as named (not a key; messages)
   std::map<std::string, int> key_lines;  // line of each key set in the file (not a key)
 };
+
+// The scenario's stress unit (paper Eq. 3, d = 2): σ̃ = σ r/F_c, with r = packing.radius and
+// F_c = particles.cohesion_force. Every σ ↔ σ̃ of run/ goes through these three.
+inline double stress_scale(const Scenario& s) {
+  return s.packing.radius / s.particles.cohesion_force;  // r/F_c [length/force]
+}
+inline double sigma_tilde_of(const Scenario& s, double sigma) {
+  return sigma * stress_scale(s);
+}
+inline double sigma_of(const Scenario& s, double sigma_tilde) {
+  return sigma_tilde * s.particles.cohesion_force / s.packing.radius;
+}
 
 }  // namespace compacta

@@ -21,7 +21,10 @@ test-release: build
 test-asan: build-asan
 	ctest --preset asan
 
-# Every fast test, in the optimised build and in the sanitizer build.
+# Every fast test, in the optimised build and in the sanitizer build. The sanitizer run leaves
+# out the Python study driver's tests (AnalysisPackage.*, StudyExecutors.*: Python code driving a
+# fake or the tiny study, already run in the optimised build) and the Python module (not built
+# there); the engine and the runs are covered by the C++ tests in both builds.
 test: test-release test-asan
 
 # Slow validation (label `slow`), not part of `make test`.

@@ -23,6 +23,12 @@ def main(argv: list[str] | None = None) -> int:
     st.add_argument("--out", required=True, type=Path, help="study folder")
     st.add_argument("--quick", action="store_true", help="laptop size instead of the paper's")
     st.add_argument(
+        "--demo",
+        action="store_true",
+        help="shock only: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 "
+        "per decade (make demo; ~10 minutes on 2 cores)",
+    )
+    st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"
     )
     st.add_argument(
@@ -85,6 +91,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:12s} {doc[0] if doc else ''}")
         return 0
 
+    if args.demo and (args.name != "shock" or args.quick):
+        print("error: --demo is a size of the shock study (without --quick)", file=sys.stderr)
+        return 2
     try:
         exe = None if args.analyse_only else find_compacta(args.compacta)
     except FileNotFoundError as e:
@@ -95,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
         quick=args.quick,
         jobs=args.jobs,
         compacta=exe,
-        options={"shock": args.shock, "quasistatic": args.quasistatic},
+        options={"shock": args.shock, "quasistatic": args.quasistatic, "demo": args.demo},
         analyse_only=args.analyse_only,
         heartbeat=args.heartbeat,
         only=args.only,

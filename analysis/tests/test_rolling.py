@@ -7,7 +7,7 @@ import unittest
 
 import numpy as np
 
-from compacta_analysis.studies import rolling
+from compacta_analysis.studies import common, rolling, shock
 
 
 def curve(sigma, E0, sigma_c, beta):
@@ -79,6 +79,68 @@ class Plan(unittest.TestCase):
             laws = {s.scenario["particles"].get("rolling_law") for s in p.specs
                     if s.meta["kind"] != "vmin"}
             self.assertEqual(laws, set(rolling.LAWS))
+
+    def test_variants_use_the_studies_law_and_mu_r_and_differ_only_in_what_they_vary(self):
+        p = rolling.plan(quick=False)
+        by_name = {g.name: g for g in p.groups}
+        self.assertEqual(set(by_name), {"main", "capture", "large"})
+        main, capt, large = by_name["main"], by_name["capture"], by_name["large"]
+        for g in (capt, large):
+            self.assertEqual((g.laws, g.mu_r), ((common.ROLLING_LAW,), (common.MU_R,)))
+            self.assertEqual((g.aspect_ratio, g.mass_ratio), (main.aspect_ratio, main.mass_ratio))
+        self.assertEqual((capt.count, capt.capture), (main.count, rolling.CAPTURE))
+        self.assertGreater(large.count, main.count)
+        self.assertEqual(large.capture, 0.0)
+        specs = {s.id: s for s in p.specs}
+        self.assertEqual(len(specs), len(p.specs), "run ids are unique")
+        capt_shock = [s for s in p.specs if s.meta["group"] == "capture" and s.meta["kind"] == "shock"]
+        self.assertTrue(capt_shock)
+        for s in capt_shock:
+            self.assertEqual(s.scenario["packing"]["capture_distance"], rolling.CAPTURE)
+        for s in p.specs:
+            if s.meta["group"] != "capture":
+                self.assertNotIn("capture_distance", s.scenario["packing"])
+        # The frictionless reference: a V_min run per main-grid seed with μ = 0.
+        mu0 = [s for s in p.specs if s.meta.get("reference") == "mu0"]
+        self.assertEqual(sorted(s.meta["seed"] for s in mu0), list(main.seeds))
+        for s in mu0:
+            self.assertEqual(s.scenario["particles"]["friction"], 0.0)
+            self.assertEqual(s.scenario["protocol"]["kind"], "vmin")
+
+
+class Picture(unittest.TestCase):
+    def test_a_curve_with_plateau_power_law_3_4_and_no_floor_has_all_four_features(self):
+        sigma = np.geomspace(1e-4, 1e3, 15)
+        per_seed = [rolling.features(sigma, curve(sigma, 1.5, 0.01, b), 1.5, 0.0)
+                    for b in (0.73, 0.75, 0.77)]
+        pic = rolling.picture(rolling.combine(per_seed))
+        self.assertEqual(pic, {"plateau": True, "power_law": True, "beta_3_4": True,
+                               "floor_vanishes": True, "all": True})
+
+    def test_a_floor_and_a_shallow_exponent_are_not_the_papers_picture(self):
+        sigma = np.geomspace(1e-4, 1e3, 15)
+        per_seed = [rolling.features(sigma, curve(sigma, 1.5, 0.01, 0.3), 1.5, fl)
+                    for fl in (0.09, 0.10, 0.11)]
+        pic = rolling.picture(rolling.combine(per_seed))
+        self.assertFalse(pic["beta_3_4"])
+        self.assertFalse(pic["floor_vanishes"])
+        self.assertTrue(pic["plateau"])
+        self.assertFalse(pic["all"])
+
+
+class ShockDemo(unittest.TestCase):
+    def test_demo_is_the_papers_smallest_system_with_three_seeds_and_seven_decades(self):
+        p = shock.plan(quick=False, demo=True)
+        self.assertEqual([(s.count, s.aspect_ratio, s.mass_ratio) for s in p.systems],
+                         [(242, 1.0, 0.1)])
+        self.assertGreaterEqual(len(p.seeds), 3)
+        self.assertAlmostEqual(min(p.stresses), 1e-4)
+        self.assertAlmostEqual(max(p.stresses), 1e3)
+        self.assertGreaterEqual(len(p.stresses), 2 * 7 + 1)
+        kinds = {(s.meta["seed"], s.meta["kind"]) for s in p.specs}
+        for seed in p.seeds:
+            self.assertIn((seed, "vmin"), kinds)
+            self.assertIn((seed, "limit"), kinds)
 
 
 if __name__ == "__main__":

@@ -40,6 +40,7 @@ from .. import data, runs, scenario_toml
 DT0 = 5e-3  # Δt at σ̃ ≤ 1 [time]
 TOLERANCE = 1e-4
 MU, MU_R, D_C = 0.3, 0.1, 1e-3
+ROLLING_LAW = "load"  # compacta's particles.rolling_law (docs/physics.md M8, M8b)
 NU_BALLISTIC = 0.32  # typical solid fraction of a ballistic deposit, for size estimates
 
 PHYSICS = {
@@ -184,7 +185,7 @@ class Context:
 
     def execute(self, specs: list[runs.RunSpec], name: str) -> dict[str, runs.RunOutcome]:
         self.out.mkdir(parents=True, exist_ok=True)
-        size = "quick" if self.quick else "full"
+        size = "quick" if self.quick else ("demo" if self.options.get("demo") else "full")
         runs.write_scenarios(self.out, specs, comment=f"compacta_analysis study {name} ({size})")
         if self.analyse_only:
             return {}

@@ -22,7 +22,7 @@ from .. import fits, plots
 from .. import report as report_mod
 from ..report import Claim, Report, fmt, verdict
 from ..runs import RunSpec
-from . import common
+from . import common, rolling
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,9 @@ FULL_SYSTEMS = [
     System("C", 1442, 3.0, 1.0),
     System("D", 2746, 4.0, 1.7),
 ]
+# The demo (make demo): the paper's smallest system, enough seeds and stresses to see the
+# plateau, the crossover and the power law, within ~10 minutes on 2 cores (docs/studies.md).
+DEMO_SYSTEMS = [FULL_SYSTEMS[0]]
 QUICK_SYSTEMS = [
     System("A", 30, 1.0, 0.1),
     System("B", 40, 2.0, 0.5),
@@ -60,10 +63,15 @@ class Plan:
     specs: list[RunSpec]
 
 
-def plan(quick: bool) -> Plan:
-    systems = QUICK_SYSTEMS if quick else FULL_SYSTEMS
-    seeds = [1, 2] if quick else [1, 2, 3, 4, 5]
-    stresses = common.log_spaced(-3, 1.5, 2) if quick else common.log_spaced(-4, 3, 4)
+def plan(quick: bool, demo: bool = False) -> Plan:
+    """quick: N = 30…60, for a look (and the tests); demo: the paper's system A alone, 3 seeds,
+    σ̃ = 10⁻⁴…10³ at 2 per decade; otherwise the paper's four systems, 5 seeds, 4 per decade."""
+    if demo:
+        systems, seeds, stresses = DEMO_SYSTEMS, [1, 2, 3], common.log_spaced(-4, 3, 2)
+    else:
+        systems = QUICK_SYSTEMS if quick else FULL_SYSTEMS
+        seeds = [1, 2] if quick else [1, 2, 3, 4, 5]
+        stresses = common.log_spaced(-3, 1.5, 2) if quick else common.log_spaced(-4, 3, 4)
     specs, max_time = [], {}
     for sy in systems:
         h = common.deposit_height(sy.count, sy.aspect_ratio)
@@ -214,13 +222,13 @@ def combined_beta(cs: list[Curve]) -> dict[str, float]:
 
 
 def run(ctx: common.Context) -> dict:
-    p = plan(ctx.quick)
+    p = plan(ctx.quick, bool(ctx.options.get("demo")))
     ctx.execute(p.specs, "shock")
     return analyse(ctx, p)
 
 
 def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
-    p = p or plan(ctx.quick)
+    p = p or plan(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, p.specs)
     cs, more = curves(loaded, p)
     notes += more
@@ -273,6 +281,10 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         notes.append(f"broken power law not fitted: {e}")
 
     figs = figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset)
+    # The other features of Fig. 6 per packing (rolling.features): plateau extent and floor.
+    feats = [rolling.features(c.sigma, c.E, c.E0, c.E_limit) for c in cs]
+    plateau_dec = fits.mean_sd_sem([f["plateau_decades"] for f in feats])
+    plateau_n = sum(f["plateau"] for f in feats)
 
     # ---- report ----------------------------------------------------------------------------
     rep.add(
@@ -364,6 +376,30 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
             "paper's ≈ taken as ± 0.05",
         )
     )
+    lowest = min(float(c.sigma.min()) for c in cs)
+    rep.claim(
+        Claim(
+            "A plateau Ẽ ≈ Ẽ_0 below the crossover (Fig. 6)",
+            "Ẽ constant at low σ̃, then the power law",
+            f"plateau over {fmt(plateau_dec[0], plateau_dec[2])} decades from σ̃ = {lowest:.2g} "
+            f"(|Ẽ/Ẽ_0 − 1| ≤ {rolling.PLATEAU_TOL:g}); {plateau_n} of {len(feats)} packings ≥ "
+            f"{rolling.PLATEAU_DECADES:g} decade; σ̃_c = {total['sigma_crossover']:.2g}",
+            "shock_fig6",
+            "agrees" if plateau_n == len(feats) else
+            ("partly" if plateau_n else "disagrees"),
+            "a plateau counts when it spans ≥ 1 decade",
+        )
+    )
+    rep.claim(
+        Claim(
+            "Ẽ vanishes at high stress (Fig. 6; Fig. 9: the shock comes down to V_min)",
+            "Ẽ → 0",
+            f"σ̃ → ∞ run: Ẽ_∞ = {fmt(E_lim[0], E_lim[2])}",
+            "shock_fig6",
+            verdict(E_lim[0], E_lim[2], 0.0, rolling.RESOLUTION),
+            f"0 within ± {rolling.RESOLUTION:g} (resolution of ν at high stress)",
+        )
+    )
     # Weak dependence on the system: spread of β between systems against their errors, and the
     # spread of Ẽ between systems at fixed σ̃ against the change of Ẽ over the stress range.
     bs = [(v["beta"], v["beta_err"]) for v in per_system.values() if np.isfinite(v["beta"])]
@@ -387,6 +423,9 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     summary = {
         "study": "shock",
         "quick": ctx.quick,
+        "demo": bool(ctx.options.get("demo")),
+        "plateau_decades": {"mean": plateau_dec[0], "sd": plateau_dec[1], "sem": plateau_dec[2]},
+        "plateau_packings": plateau_n,
         "beta": total["beta"],
         "beta_err": total["beta_err"],
         "beta_err_seeds": total["beta_err_seeds"],

@@ -28,14 +28,16 @@ test: test-release test-asan
 test-slow: build
 	ctest --preset slow
 
-# The main job on the built-in default: the shock study of the paper (Fig. 6) at its quick size
-# (4 systems x 2 seeds x 10 stresses, plus the V_min and infinite-stress runs, 30-60 disks
-# each) into out/demo: report.md, summary.json (beta, beta_err, sigma_crossover), the
-# E~-sigma~ figure and every run; replaced on every `make demo`. Full size: compacta study
-# shock --out DIR (docs/studies.md), which resumes an interrupted study.
+# The main job on the built-in default: the shock study of the paper (Fig. 6) at the paper's
+# smallest system (N = 242, L_y/L_x = 1, M_p = 0.1 M), 3 seeds x 15 stresses 10^-4...10^3,
+# plus the V_min and infinite-stress runs (51 runs, two at a time) into out/demo: report.md
+# (the paper's value, the measured one with its uncertainty and the verdict for beta, the
+# plateau and the high-stress floor), summary.json, the E~-sigma~ figure and every run;
+# replaced on every `make demo`. Full size: compacta study shock --out DIR (docs/studies.md),
+# which resumes an interrupted study.
 demo: build
 	rm -rf out/demo
-	./build/release/apps/compacta study shock --quick --out out/demo
+	./build/release/apps/compacta study shock --demo --out out/demo
 	@echo 'results: out/demo/report.md, out/demo/summary.json, out/demo/shock_fig6.png'
 
 format:

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   // positional option here would take the name and reorder it behind the flags).
   study->prefix_command();
   study->footer(
-      "usage: compacta study NAME --out DIR [--quick] [--jobs N] [--executor local|mpi] "
+      "usage: compacta study NAME --out DIR [--quick | --demo] [--jobs N] [--executor local|mpi] "
       "[--only GLOB] [--analyse-only]\n  on MPI: mpiexec --enable-recovery -n P compacta study "
       "NAME "
       "--executor mpi --out DIR (docs/cluster.md)");

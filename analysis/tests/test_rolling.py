@@ -61,6 +61,21 @@ class Features(unittest.TestCase):
         self.assertAlmostEqual(c["sigma_c"]["mean"], 0.1, places=9)
         self.assertEqual(c["plateau_seeds"], 3)
 
+    def test_stresses_compacted_to_zero_within_the_seed_scatter_stay_out_of_the_fit(self):
+        # Ẽ reaches 0 at σ̃ = 10 (noise ± 0.01 about 0 above): the exponent of the part above
+        # 0 is recovered only when those stresses are left out.
+        sigma = np.geomspace(1e-4, 1e3, 15)
+        noise = [np.array([0.0] * 10 + [0.008, -0.006, 0.01, -0.004, 0.002]) * k
+                 for k in (1.0, -1.0, 0.5)]
+        E = [np.where(sigma < 10, curve(sigma, 1.5, 0.01, 0.7), 0.0) + n for n in noise]
+        zero = rolling.compacted([(sigma, e) for e in E])
+        self.assertEqual(zero, {float(s) for s in sigma[sigma >= 10]})
+        f = rolling.features(sigma, E[0], 1.5, 0.0, exclude=zero)
+        self.assertAlmostEqual(f["beta"], 0.7, places=9)
+        self.assertAlmostEqual(f["beta_decades"], math.log10(sigma[9] / sigma[5]), places=9)
+        polluted = rolling.features(sigma, E[0], 1.5, 0.0)
+        self.assertGreater(abs(polluted["beta"] - 0.7), 0.05)
+
 
 class Plan(unittest.TestCase):
     def test_every_law_and_mu_r_has_three_seeds_a_limit_and_the_paper_size_by_default(self):

@@ -43,7 +43,7 @@ from . import common
 LAWS = ["load", "neck"]
 CAPTURE = 1.0  # r_capt of the looser-deposit variant [r]
 LARGE_COUNT = 1000  # N of the larger-system variant
-RESOLUTION = 0.01  # smallest Ẽ_∞-ref that enters a fit (seed scatter of ν_∞/ν at high σ̃)
+RESOLUTION = 0.01  # smallest Ẽ_∞-ref that enters a fit; the tolerance of "Ẽ_∞ = 0" (seed scatter)
 PAPER_BETA, PAPER_BETA_TOL = 0.75, 0.05
 BETA_MAX_ERR = 0.1  # a β with a larger uncertainty does not test 3/4 (issue 10, "Done when")
 PLATEAU_TOL = 0.1  # |Ẽ/Ẽ_0 − 1| within the plateau
@@ -175,8 +175,24 @@ def plan(quick: bool) -> Plan:
                 list(main.mu_r), list(main.stresses), main.max_time, specs, gs)
 
 
-def features(sigma, E, E0: float, E_limit: float = math.nan) -> dict:
-    """The four features of one shock curve Ẽ(σ̃) (module text). Pure: no runs needed."""
+def compacted(per_seed: list[tuple[np.ndarray, np.ndarray]]) -> set[float]:
+    """The stresses at which the seed mean of Ẽ is consistent with full compaction, Ẽ = 0
+    (mean − 2 standard errors ≤ 0; with one seed, Ẽ ≤ 0). Such points carry no exponent: on
+    log axes they are noise about 0 (and Ẽ < 0 happens, the V_min packing not being the
+    densest), so they stay out of the power-law fits of every seed."""
+    sig = np.unique(np.concatenate([s for s, _ in per_seed])) if per_seed else []
+    out = set()
+    for x in sig:
+        v = [e[s == x][0] for s, e in per_seed if np.any(s == x)]
+        m, _, sem = fits.mean_sd_sem(v)
+        if m <= 0 or (np.isfinite(sem) and m - 2.0 * sem <= 0):
+            out.add(float(x))
+    return out
+
+
+def features(sigma, E, E0: float, E_limit: float = math.nan, exclude=()) -> dict:
+    """The four features of one shock curve Ẽ(σ̃) (module text). Pure: no runs needed. The
+    stresses in `exclude` (compacted(): Ẽ consistent with 0) stay out of the power-law fit."""
     sigma = np.asarray(sigma, float)
     E = np.asarray(E, float)
     order = np.argsort(sigma)
@@ -203,7 +219,8 @@ def features(sigma, E, E0: float, E_limit: float = math.nan) -> dict:
         "fit_error": "",
     }
     try:
-        f = fits.fit_above_crossover(s, e, E0)
+        keep = ~np.isin(s, np.asarray(list(exclude), float))
+        f = fits.fit_above_crossover(s[keep], e[keep], E0)
     except ValueError as err:
         out["fit_error"] = str(err)
         return out
@@ -281,9 +298,8 @@ def seed_curve(loaded, g: Group, cid: str, seed: int, stresses) -> dict | None:
     E = nu_max / nu - 1.0
     lim = loaded.get(f"{cid}_s{seed}_limit")
     nu_inf = float(lim.nu) if lim is not None else math.nan
-    f = features(sig, E, nu_max / nu0 - 1.0, nu_max / nu_inf - 1.0)
     out = {"seed": seed, "sigma": sig, "E": E, "nu": nu, "nu0": nu0, "nu_max": nu_max,
-           "nu_inf": nu_inf, **f}
+           "nu_inf": nu_inf, "E0_value": nu_max / nu0 - 1.0, "E_inf_value": nu_max / nu_inf - 1.0}
     mu0 = loaded.get(vmin_id(g, seed, True))
     out["nu_max_mu0"] = float(mu0.nu) if mu0 is not None else math.nan
     if np.isfinite(nu_inf):
@@ -307,14 +323,18 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
                 seeds = []
                 for seed in g.seeds:
                     sc = seed_curve(loaded, g, cid, seed, g.stresses)
-                    if sc is None:
-                        continue
-                    if sc["fit_error"]:
-                        notes.append(f"{cid} seed {seed}: {sc['fit_error']}")
-                    seeds.append(sc)
+                    if sc is not None:
+                        seeds.append(sc)
                 if not seeds:
                     continue
+                zero = compacted([(s["sigma"], s["E"]) for s in seeds])
+                for sc in seeds:
+                    sc.update(features(sc["sigma"], sc["E"], sc["E0_value"], sc["E_inf_value"],
+                                       exclude=zero))
+                    if sc["fit_error"]:
+                        notes.append(f"{cid} seed {sc['seed']}: {sc['fit_error']}")
                 c = {"group": g.name, "group_label": g.label, "count": g.count,
+                     "compacted_sigma": sorted(zero),
                      "capture": g.capture, "law": law, "mu_r": m, "per_seed": seeds,
                      **combine(seeds)}
                 refs = [s["ref"] for s in seeds if s["ref"] is not None]

@@ -168,12 +168,19 @@ def curves(loaded: dict[str, common.Run], p: Plan) -> tuple[list[Curve], list[st
             lim = loaded.get(f"{sy.name}_s{seed}_limit")
             if lim is not None:
                 c.nu_limit = lim.nu
+            out.append(c)
+    # Fits: the stresses at which a system's seed mean is consistent with Ẽ = 0 (full
+    # compaction, rolling.compacted) stay out of them.
+    for sy in p.systems:
+        sc = [c for c in out if c.system == sy.name]
+        zero = np.asarray(sorted(rolling.compacted([(c.sigma, c.E) for c in sc])), float)
+        for c in sc:
+            keep = ~np.isin(c.sigma, zero)
             try:
-                c.fit = fits.fit_above_crossover(c.sigma, c.E, c.E0)
+                c.fit = fits.fit_above_crossover(c.sigma[keep], c.E[keep], c.E0)
             except ValueError as e:
                 c.fit_error = str(e)
-                notes.append(f"{sy.name} seed {seed}: {e}")
-            out.append(c)
+                notes.append(f"{sy.name} seed {c.seed}: {e}")
     return out, notes
 
 

@@ -91,7 +91,13 @@ struct AnalysisSpec {
 struct Scenario {
   std::uint64_t seed = 1;  // seed of the packing and of the solver's sweep order
   PackingSpec packing{};
-  Material particles{.friction = 0.3, .rolling_friction = 0.1, .cohesion_force = 1.0};
+  // Rolling resistance: the neck's bending strength (M8b) with μ_r = 1, chosen by the rolling
+  // study (issue 10, docs/studies.md "The rolling law and μ_r"); walls keep Material's default
+  // (load, μ_r = 0).
+  Material particles{.friction = 0.3,
+                     .rolling_friction = 1.0,
+                     .cohesion_force = 1.0,
+                     .rolling_law = RollingLaw::neck};
   Material floor{};  // bottom wall: frictionless, non-cohesive
   Material piston_material{};
   BoxSpec box{};

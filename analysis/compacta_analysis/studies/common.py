@@ -2,7 +2,9 @@
 the run bookkeeping and the loading of finished runs.
 
 Physical parameters (docs/studies.md; PHYSICS.md §4, defaults of compacta): Coulomb friction
-μ = 0.3, rolling friction μ_r = 0.1 (threshold μ_r r̄ (R_n + F_c)), cohesion F_c = 1 acting
+μ = 0.3, rolling friction μ_r = 1 under the `neck` law (threshold μ_r r̄ min(R̂_n, F_c) on necked
+contacts, none without a neck: docs/physics.md M8b; chosen by the rolling study, docs/studies.md),
+cohesion F_c = 1 acting
 within d_c = 10⁻³ r, frictionless non-cohesive floor and piston, no gravity, monodisperse disks
 r = ρ = 1.
 
@@ -46,8 +48,8 @@ DT_LOW_CAP = 2.0  # below σ̃ = 1/DT_LOW_CAP², Δt stays at DT_LOW_CAP · DT0 
 TOLERANCE = 1e-3  # solver ε of the shocks, V_min and σ̃ → ∞ runs
 SLOW_DT = 5e-3  # Δt of the strain-controlled and quasi-static studies [time]
 SLOW_TOLERANCE = 1e-4  # ε of the strain-controlled and quasi-static studies
-MU, MU_R, D_C = 0.3, 0.1, 1e-3
-ROLLING_LAW = "load"  # compacta's particles.rolling_law (docs/physics.md M8, M8b)
+MU, MU_R, D_C = 0.3, 1.0, 1e-3  # μ_r and the law: the rolling study (docs/studies.md)
+ROLLING_LAW = "neck"  # particles.rolling_law of the shocks (docs/physics.md M8b; docs/studies.md, "The rolling law and μ_r")
 NU_BALLISTIC = 0.32  # typical solid fraction of a ballistic deposit, for size estimates
 
 PHYSICS = {
@@ -117,6 +119,7 @@ def shock(packing: dict[str, Any], sigma: float, max_time: float, dt0: float = D
         {"protocol": {"kind": "shock", "stress": float(sigma), "max_time": float(max_time)}},
         {"protocol": rest_settings(sigma)},
         {"solver": {"time_step": time_step(sigma, dt0)}},
+        {"particles": {"rolling_law": ROLLING_LAW}},
     )
     return scenario_toml.merge(sc, extra) if extra else sc
 

@@ -345,7 +345,8 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     if np.isfinite(E_lim[0]):
         rep.add(
             "σ̃ → ∞ limit of the model (F_c = 10⁻⁴ at σ = 1, i.e. σ̃ = 10⁴; Coulomb and rolling "
-            f"friction kept, thresholds μ_r r̄ (R_n + F_c)): Ẽ_∞ = {fmt(E_lim[0], E_lim[2])} "
+            f"friction kept, rolling law {common.ROLLING_LAW}, μ_r = {common.MU_R:g}): Ẽ_∞ = "
+            f"{fmt(E_lim[0], E_lim[2])} "
             f"(sd {E_lim[1]:.2g} over packings). A power law Ẽ ~ σ̃^(−β) down to Ẽ → 0 needs "
             "Ẽ_∞ = 0; a positive Ẽ_∞ is a floor that bends the log-log curve at high stress.",
             "",
@@ -373,13 +374,25 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
 
+    # A β tests 3/4 only when it is a power law over ≥ 2 decades (in every packing) and known
+    # to better than 0.1 (issue 10); otherwise the verdict says why it is inconclusive.
+    fit_decades = min((math.log10(c.fit.law.x_max / c.fit.law.x_min) for c in cs if c.fit),
+                      default=0.0)
+    beta_verdict = verdict(total["beta"], total["beta_err"], 0.75, 0.05)
+    short = []
+    if fit_decades < rolling.BETA_DECADES:
+        short.append(f"fit range {fit_decades:.2g} decades < {rolling.BETA_DECADES:g}")
+    if not (total["beta_err"] < rolling.BETA_MAX_ERR):
+        short.append(f"uncertainty ≥ {rolling.BETA_MAX_ERR:g}")
+    if short and np.isfinite(total["beta"]):
+        beta_verdict = f"inconclusive ({', '.join(short)}; {beta_verdict})"
     rep.claim(
         Claim(
             "Shock compaction: Ẽ ~ σ̃^(−β) above a crossover (Eq. 4)",
             "β ≈ 3/4",
-            f"β = {fmt(total['beta'], total['beta_err'])}",
+            f"β = {fmt(total['beta'], total['beta_err'])} over ≥ {fit_decades:.2g} decades",
             "shock_fig6",
-            verdict(total["beta"], total["beta_err"], 0.75, 0.05),
+            beta_verdict,
             "paper's ≈ taken as ± 0.05",
         )
     )
@@ -431,6 +444,7 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         "study": "shock",
         "quick": ctx.quick,
         "demo": bool(ctx.options.get("demo")),
+        "beta_fit_decades_min": fit_decades,
         "plateau_decades": {"mean": plateau_dec[0], "sd": plateau_dec[1], "sem": plateau_dec[2]},
         "plateau_packings": plateau_n,
         "beta": total["beta"],

@@ -1,7 +1,5 @@
 #include "runner.hpp"
 
-#include "rest_rule.hpp"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,11 +14,12 @@
 
 #include "checkpoint.hpp"
 #include "divergence.hpp"
+#include "energy_books.hpp"
 #include "measure.hpp"
-#include "observables.hpp"
 #include "output_files.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "protocol.hpp"
 #include "run_folder.hpp"
 #include "run_state.hpp"
 #include "scenario_io.hpp"
@@ -32,13 +31,6 @@ namespace compacta {
 namespace fs = std::filesystem;
 
 namespace {
-
-double level_stress_tilde(const Scenario& s, int level) {
-  const auto& p = s.protocol;
-  if (p.levels <= 1) return p.stress_start;
-  const double f = static_cast<double>(level) / (p.levels - 1);
-  return p.stress_start * std::pow(p.stress_end / p.stress_start, f);
-}
 
 std::uint64_t steps_for(double interval, double dt) {
   if (interval <= 0.0) return 0;
@@ -56,19 +48,6 @@ class Run {
   int begin();  // from the resolved scenario: packing, first outputs, first checkpoint, loop
   int loop();
   const char* finished_status() const { return st_.finished == 1 ? "finished" : "time_limit"; }
-  void begin_protocol();
-  bool step_protocol();  // false when the run is over
-  // The stress the particles must carry at rest [force/length]: the applied stress plus the
-  // piston's weight per length.
-  double piston_load() const {
-    return st_.applied_stress +
-           s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
-  }
-  void after_step(double piston_y_before, double piston_vy_before);
-  double piston_kinetic_energy() const {
-    const double v = world_->velocity(box_.piston).y;
-    return 0.5 * world_->mass(box_.piston) * v * v;
-  }
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
@@ -99,7 +78,6 @@ class Run {
   RunState st_;
   std::vector<double> vtk_times_;
   double nu_max_ = 0.0;
-  double particle_area_ = 0.0;
   OutputFiles files_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_log_ = started_;
@@ -107,26 +85,6 @@ class Run {
   FolderLock lock_;
   std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
-
-void Run::begin_protocol() {
-  const auto& p = s_.protocol;
-  const BodyId piston{st_.piston};
-  switch (p.kind) {
-    case ProtocolKind::shock:
-    case ProtocolKind::vmin:
-      st_.applied_stress = sigma_of(s_, p.stress);
-      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
-      break;
-    case ProtocolKind::strain:
-      st_.applied_stress = 0.0;
-      world_->set_piston_velocity(piston, -p.velocity);
-      break;
-    case ProtocolKind::quasistatic:
-      st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, 0));
-      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
-      break;
-  }
-}
 
 int Run::start_fresh() {
   // Every check of the setup first (packing files read, packing built): a refused scenario
@@ -174,10 +132,10 @@ int Run::begin() {
   st_.piston = box_.piston.index;
   st_.period_x = packing.period_x;
   nu_max_ = s_.analysis.nu_max;
-  begin_protocol();
+  begin_protocol(*world_, s_, st_);
   const Measurement m = measure(*world_, box_, nu_max_);
   st_.initial_kinetic = m.kinetic_energy;
-  st_.initial_piston_kinetic = piston_kinetic_energy();
+  st_.initial_piston_kinetic = piston_kinetic_energy(*world_, box_);
   st_.initial_nu = m.nu;
   st_.initial_z = m.z;
   open_outputs(false);
@@ -258,8 +216,7 @@ int Run::loop() {
   const auto checkpoint_every = static_cast<std::uint64_t>(s_.output.checkpoint_steps);
   bool running = true;
   while (running) {
-    const double y_before = world_->position(box_.piston).y;
-    const double vy_before = world_->velocity(box_.piston).y;
+    const PistonBefore before = piston_before(*world_, box_);
     if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
       const BodyId d = box_.disks.front();
       world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
@@ -269,7 +226,7 @@ int Run::loop() {
       world_->step();
       ++st_.step;
       ++steps_this_session_;
-      after_step(y_before, vy_before);
+      book_step(*world_, box_, s_, before, st_);
       why = divergence(*world_, box_, s_, st_);
     } catch (const std::runtime_error& e) {
       // The engine refuses a state it cannot step (a periodic box narrower than what a body
@@ -286,7 +243,7 @@ int Run::loop() {
       write_summary("diverged");
       return kRunDiverged;
     }
-    running = step_protocol();
+    running = step_protocol(*world_, box_, s_, st_, nu_max_, files_);
     if (series_every && st_.step % series_every == 0) write_series_row();
     if (profile_every && st_.step % profile_every == 0) write_profile();
     if (vtk_every && st_.step % vtk_every == 0) write_vtk_frame();
@@ -314,92 +271,6 @@ int Run::loop() {
   return kRunOk;
 }
 
-void Run::after_step(double y_before, double vy_before) {
-  const double dy = world_->position(box_.piston).y - y_before;
-  // Work of the piston on the particles: the force the particles feel from it times its
-  // displacement (positive when it compresses).
-  const Vec2 on_piston = world_->contact_force_on(box_.piston);
-  const double work = -on_piston.y * dy;
-  st_.piston_work += work;
-  // The piston's own book (docs/formats.md, "Energy books"). Implicit Euler moves it by
-  // Δy = Δt v⁺, so M_p (v⁺ − v⁻) v⁺ = ΔE_kin,p + ½ M_p (v⁺ − v⁻)²: the drive's and gravity's work
-  // on it equals the work it passes on, its kinetic energy gained and ½ M_p (Δv)², the energy
-  // the scheme dissipates in the velocity jumps of impacts. A prescribed velocity takes from its
-  // drive exactly what it passes on.
-  if (s_.protocol.kind == ProtocolKind::strain) {
-    st_.drive_work += work;
-  } else {
-    const double m_p = world_->mass(box_.piston);
-    const double dv = world_->velocity(box_.piston).y - vy_before;
-    st_.drive_work += st_.applied_stress * world_->settings().period_x * -dy;
-    st_.piston_gravity_work += m_p * -s_.gravity * dy;
-    st_.piston_impact_loss += 0.5 * m_p * dv * dv;
-  }
-  if (s_.gravity != 0.0) {
-    const double dt = s_.time_step;
-    for (const BodyId d : box_.disks) {
-      st_.gravity_work += world_->mass(d) * (-s_.gravity) * world_->velocity(d).y * dt;
-    }
-  }
-}
-
-bool Run::step_protocol() {
-  const auto& p = s_.protocol;
-  // Only what the protocol decides on, every step: kinetic energy, piston velocity, ν, and the
-  // stress on the piston. The full Measurement is taken for outputs.
-  const double n = static_cast<double>(box_.disks.size());
-  const double piston_vy = world_->velocity(box_.piston).y;
-  const double nu = solid_fraction(*world_, box_);
-  // At rest (docs/formats.md, protocol.rest_*, rest_rule.hpp): the packing does not move and
-  // the piston is held by the particles with the applied stress. A kinetic criterion alone
-  // accepts a still packing whose forces are far from balance.
-  const RestSample sample{.piston_y = world_->position(box_.piston).y,
-                          .piston_vy = piston_vy,
-                          .kinetic = packing_kinetic_energy(*world_, box_) / n,
-                          .piston_stress = piston_contact_stress(*world_, box_),
-                          .converged = world_->last_step().converged};
-  const bool at_rest =
-      rest_after_step(p.rest_rule, rest_bounds(s_, piston_load()), sample, st_.rest);
-  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
-  const bool out_of_time = level_time >= p.max_time;
-  switch (p.kind) {
-    case ProtocolKind::shock:
-    case ProtocolKind::vmin:
-      if (at_rest || out_of_time) {
-        st_.finished = at_rest ? 1 : 2;
-        if (p.kind == ProtocolKind::vmin) nu_max_ = nu;
-        return false;
-      }
-      return true;
-    case ProtocolKind::strain: {
-      const double sigma_tilde_y = sigma_tilde_of(s_, piston_contact_stress(*world_, box_));
-      if (nu >= p.final_solid_fraction || sigma_tilde_y >= p.max_stress || out_of_time) {
-        st_.finished = out_of_time ? 2 : 1;
-        return false;
-      }
-      return true;
-    }
-    case ProtocolKind::quasistatic:
-      if (!(at_rest || out_of_time)) return true;
-      {
-        // Record the relaxed state of this level (levels.csv), then raise the stress.
-        const double sigma_tilde = level_stress_tilde(s_, st_.level);
-        files_.write_level(st_.level, sigma_tilde, measure(*world_, box_, nu_max_), at_rest, s_);
-        ++st_.level;
-        if (st_.level >= p.levels) {
-          st_.finished = 1;
-          return false;
-        }
-        st_.level_start_step = st_.step;
-        st_.rest = {};
-        st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, st_.level));
-        world_->set_piston_force(box_.piston, st_.applied_stress * world_->settings().period_x);
-        return true;
-      }
-  }
-  return false;
-}
-
 void Run::open_outputs(bool append) {
   files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
 }
@@ -410,7 +281,6 @@ void Run::flush_outputs() {
 
 void Run::write_series_row() {
   const Measurement m = measure(*world_, box_, nu_max_);
-  const double energy_in = st_.piston_work + st_.gravity_work;
   SeriesRow row;
   row.step = st_.step;
   row.m = m;
@@ -418,8 +288,8 @@ void Run::write_series_row() {
   row.stress_scale = stress_scale(s_);
   row.piston_work = st_.piston_work;
   row.gravity_work = st_.gravity_work;
-  row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
-  row.piston_kinetic = piston_kinetic_energy();
+  row.dissipated = dissipated_energy(st_, m.kinetic_energy);
+  row.piston_kinetic = piston_kinetic_energy(*world_, box_);
   row.drive_work = st_.drive_work;
   row.piston_gravity_work = st_.piston_gravity_work;
   row.piston_impact_loss = st_.piston_impact_loss;
@@ -509,6 +379,7 @@ void Run::read_checkpoint() {
 
 void Run::write_summary(const char* status) {
   const Measurement m = measure(*world_, box_, nu_max_);
+  const double load = piston_load(*world_, box_, s_, st_);
   const RunStats& r = world_->run_stats();
   nlohmann::ordered_json j;
   j["compacta_version"] = version();
@@ -542,29 +413,25 @@ void Run::write_summary(const char* status) {
   f["sigma_tilde_y"] = sigma_tilde_of(s_, m.sigma_yy);
   f["sigma_tilde_piston"] = sigma_tilde_of(s_, m.sigma_piston);
   // σ on the piston over the load it must carry at rest (1 when balanced; null without load).
-  f["piston_balance"] =
-      piston_load() > 0 ? nlohmann::ordered_json(m.sigma_piston / piston_load()) : nullptr;
+  f["piston_balance"] = load > 0 ? nlohmann::ordered_json(m.sigma_piston / load) : nullptr;
   f["last_step_converged"] = world_->last_step().converged;
   // The settled rest rule's last window (docs/formats.md): its mean piston speed, kinetic
   // energy per particle and piston stress over the load. The instantaneous balance above
   // jitters with the solver's tolerance; these means are what the rule tested.
   if (st_.rest.windows > 0) {
-    f["rest_window"] = {
-        {"piston_speed", st_.rest.last_speed},
-        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
-        {"piston_balance", piston_load() > 0
-                               ? nlohmann::ordered_json(st_.rest.last_stress / piston_load())
-                               : nullptr}};
+    f["rest_window"] = {{"piston_speed", st_.rest.last_speed},
+                        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
+                        {"piston_balance",
+                         load > 0 ? nlohmann::ordered_json(st_.rest.last_stress / load) : nullptr}};
   }
   f["z"] = m.z;
   f["z_no_rattlers"] = m.z_no_rattlers;
   f["necks"] = m.necks;
   f["kinetic_energy"] = m.kinetic_energy;
   f["piston_work"] = st_.piston_work;
-  f["dissipated_energy"] =
-      st_.piston_work + st_.gravity_work - (m.kinetic_energy - st_.initial_kinetic);
+  f["dissipated_energy"] = dissipated_energy(st_, m.kinetic_energy);
   f["gravity_work"] = st_.gravity_work;
-  f["piston_kinetic_energy"] = piston_kinetic_energy();
+  f["piston_kinetic_energy"] = piston_kinetic_energy(*world_, box_);
   f["drive_work"] = st_.drive_work;
   f["piston_gravity_work"] = st_.piston_gravity_work;
   f["piston_impact_loss"] = st_.piston_impact_loss;

@@ -4,26 +4,25 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
-#include "checkpoint.hpp"
+#include "checkpoint_file.hpp"
 #include "divergence.hpp"
 #include "energy_books.hpp"
 #include "measure.hpp"
 #include "output_files.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "progress.hpp"
 #include "protocol.hpp"
 #include "run_folder.hpp"
 #include "run_state.hpp"
 #include "scenario_io.hpp"
 #include "setup_check.hpp"
+#include "summary.hpp"
 #include "version.hpp"
 
 namespace compacta {
@@ -39,7 +38,8 @@ std::uint64_t steps_for(double interval, double dt) {
 
 class Run {
  public:
-  Run(const Scenario& s, const RunOptions& o) : s_(s), o_(o), dir_(o.out_dir) {}
+  Run(const Scenario& s, const RunOptions& o)
+      : s_(s), o_(o), dir_(o.out_dir), progress_(o.quiet, o.progress) {}
 
   int start_fresh();
   int resume();
@@ -56,7 +56,8 @@ class Run {
   void write_packing(const fs::path& path) const;
   void write_checkpoint();
   void read_checkpoint();
-  void write_summary(const char* status);
+  void write_summary(const char* status) const;
+  void log_progress(bool force) { progress_.log(*world_, box_, s_, st_, nu_max_, started_, force); }
   RunStep step_report(bool last) const {
     return {.step = st_.step,
             .time = world_->time(),
@@ -66,9 +67,9 @@ class Run {
             .level = st_.level,
             .last = last};
   }
-  void log_progress(bool force);
-  void open_outputs(bool append);
-  void flush_outputs();
+  void open_outputs(bool append) {
+    files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
+  }
 
   Scenario s_;
   RunOptions o_;
@@ -79,13 +80,13 @@ class Run {
   std::vector<double> vtk_times_;
   double nu_max_ = 0.0;
   OutputFiles files_;
+  // Wall time since the last checkpoint (which adds it to st_.wall_seconds).
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_log_ = started_;
+  ProgressLog progress_;
   std::uint64_t steps_this_session_ = 0;
   FolderLock lock_;
   std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
-
 int Run::start_fresh() {
   // Every check of the setup first (packing files read, packing built): a refused scenario
   // creates no folder.
@@ -234,7 +235,7 @@ int Run::loop() {
       why = std::string("the engine stopped: ") + e.what();
     }
     if (!why.empty()) {
-      flush_outputs();
+      files_.flush();
       std::fprintf(stderr,
                    "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
                    "checkpoint is kept in %s\n",
@@ -251,7 +252,7 @@ int Run::loop() {
     if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
     log_progress(false);
     if (o_.on_step && !o_.on_step(*world_, step_report(!running))) {
-      flush_outputs();
+      files_.flush();
       return kRunAborted;
     }
     if (o_.abort_after_steps >= 0 &&
@@ -269,14 +270,6 @@ int Run::loop() {
   write_summary(finished_status());
   write_checkpoint();  // the finished state, so --resume says it is done
   return kRunOk;
-}
-
-void Run::open_outputs(bool append) {
-  files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
-}
-
-void Run::flush_outputs() {
-  files_.flush();
 }
 
 void Run::write_series_row() {
@@ -325,149 +318,31 @@ void Run::write_packing(const fs::path& path) const {
 }
 
 void Run::write_checkpoint() {
-  flush_outputs();
+  files_.flush();
   files_.sizes(st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
   st_.wall_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   started_ = std::chrono::steady_clock::now();
-  Checkpoint c;
-  c.scenario_hash = fnv1a(write_scenario(s_));
-  c.run = st_;
-  c.nu_max = nu_max_;
-  c.vtk_times = vtk_times_;
-  std::ostringstream world(std::ios::binary);
-  world_->write_state(world);
-  c.world_state = world.str();
-  write_text_atomically(dir_ / "checkpoint.bin", encode_checkpoint(c));
+  write_checkpoint_file(dir_, s_, *world_, st_, nu_max_, vtk_times_);
 }
 
 void Run::read_checkpoint() {
-  const fs::path path = dir_ / "checkpoint.bin";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError(path.string() + ": cannot open");
-  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-  const Checkpoint c = decode_checkpoint(bytes);
-  if (c.scenario_hash != fnv1a(write_scenario(s_))) {
-    throw CheckpointError(
-        "scenario.toml is not the scenario this checkpoint was written with (edited or "
-        "corrupt)");
-  }
-  // A World with the scenario's settings, then its complete state from the checkpoint.
-  auto world = std::make_unique<World>(world_settings(s_, c.run.period_x));
-  restore_world(c, *world);
-  // The CSV files are cut back to the recorded sizes: they must be at least that long.
-  const std::pair<const char*, std::uint64_t> files[] = {{"series.csv", c.run.series_bytes},
-                                                         {"profiles.csv", c.run.profiles_bytes},
-                                                         {"levels.csv", c.run.levels_bytes}};
-  for (const auto& [name, bytes_recorded] : files) {
-    std::error_code ec;
-    const auto size = fs::file_size(dir_ / name, ec);
-    if (ec || size < bytes_recorded) {
-      throw CheckpointError(std::string(name) + " is missing or shorter than the checkpoint " +
-                            "records (" + std::to_string(bytes_recorded) + " bytes)");
-    }
-  }
-  st_ = c.run;
-  nu_max_ = c.nu_max;
-  vtk_times_ = c.vtk_times;
-  world_ = std::move(world);
+  ResumePoint r = read_checkpoint_file(dir_, s_);
+  st_ = r.checkpoint.run;
+  nu_max_ = r.checkpoint.nu_max;
+  vtk_times_ = std::move(r.checkpoint.vtk_times);
+  world_ = std::move(r.world);
   box_.floor = {st_.floor};
   box_.piston = {st_.piston};
   box_.disks.clear();
   for (const auto d : world_->bodies().disks) box_.disks.push_back({d});
 }
 
-void Run::write_summary(const char* status) {
-  const Measurement m = measure(*world_, box_, nu_max_);
-  const double load = piston_load(*world_, box_, s_, st_);
-  const RunStats& r = world_->run_stats();
-  nlohmann::ordered_json j;
-  j["compacta_version"] = version();
-  j["status"] = status;
-  j["at_rest"] = st_.finished == 1;
-  j["protocol"] = scenario_value(s_, "protocol.kind");
-  j["particles"] = box_.disks.size();
-  j["period_x"] = world_->settings().period_x;
-  j["time"] = world_->time();
-  j["steps"] = r.steps;
-  j["steps_at_sweep_cap"] = r.steps_at_cap;
-  j["mean_sweeps"] = r.steps ? static_cast<double>(r.sweeps) / static_cast<double>(r.steps) : 0.0;
-  j["max_sweeps_in_a_step"] = r.max_sweeps_in_a_step;
-  // The contact-law residual relative to the mean force (docs/physics.md M11b).
-  j["law_residual"] = {
-      {"max", r.max_law_residual},
-      {"mean", r.steps ? r.sum_law_residual_mean / static_cast<double>(r.steps) : 0.0}};
-  j["wall_time_s"] =
+void Run::write_summary(const char* status) const {
+  const double wall_seconds =
       st_.wall_seconds +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  j["initial"] = {{"nu", st_.initial_nu}, {"z", st_.initial_z}};
-  nlohmann::ordered_json f;
-  f["nu"] = m.nu;
-  f["volume_excess"] = m.volume_excess >= 0 ? nlohmann::ordered_json(m.volume_excess) : nullptr;
-  f["nu_max"] = nu_max_ > 0 ? nlohmann::ordered_json(nu_max_) : nullptr;
-  f["sigma_applied"] = st_.applied_stress;
-  f["sigma_tilde_applied"] = sigma_tilde_of(s_, st_.applied_stress);
-  f["sigma_x"] = m.sigma_xx;
-  f["sigma_y"] = m.sigma_yy;
-  f["sigma_tilde_x"] = sigma_tilde_of(s_, m.sigma_xx);
-  f["sigma_tilde_y"] = sigma_tilde_of(s_, m.sigma_yy);
-  f["sigma_tilde_piston"] = sigma_tilde_of(s_, m.sigma_piston);
-  // σ on the piston over the load it must carry at rest (1 when balanced; null without load).
-  f["piston_balance"] = load > 0 ? nlohmann::ordered_json(m.sigma_piston / load) : nullptr;
-  f["last_step_converged"] = world_->last_step().converged;
-  // The settled rest rule's last window (docs/formats.md): its mean piston speed, kinetic
-  // energy per particle and piston stress over the load. The instantaneous balance above
-  // jitters with the solver's tolerance; these means are what the rule tested.
-  if (st_.rest.windows > 0) {
-    f["rest_window"] = {{"piston_speed", st_.rest.last_speed},
-                        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
-                        {"piston_balance",
-                         load > 0 ? nlohmann::ordered_json(st_.rest.last_stress / load) : nullptr}};
-  }
-  f["z"] = m.z;
-  f["z_no_rattlers"] = m.z_no_rattlers;
-  f["necks"] = m.necks;
-  f["kinetic_energy"] = m.kinetic_energy;
-  f["piston_work"] = st_.piston_work;
-  f["dissipated_energy"] = dissipated_energy(st_, m.kinetic_energy);
-  f["gravity_work"] = st_.gravity_work;
-  f["piston_kinetic_energy"] = piston_kinetic_energy(*world_, box_);
-  f["drive_work"] = st_.drive_work;
-  f["piston_gravity_work"] = st_.piston_gravity_work;
-  f["piston_impact_loss"] = st_.piston_impact_loss;
-  j["final"] = f;
-  j["necks_formed"] = r.necks_formed;
-  j["necks_broken"] = r.necks_broken;
-  if (s_.protocol.kind == ProtocolKind::quasistatic) j["levels_file"] = "levels.csv";
-  write_text_atomically(dir_ / "summary.json", j.dump(2) + "\n");
-}
-
-void Run::log_progress(bool force) {
-  if (o_.quiet) return;
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_log_).count();
-  if (!force && since < (o_.progress ? 0.2 : 5.0)) return;
-  last_log_ = now;
-  const Measurement m = measure(*world_, box_, nu_max_);
-  const double elapsed = std::chrono::duration<double>(now - started_).count();
-  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
-  const double frac = std::min(1.0, level_time / s_.protocol.max_time);
-  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "step %9llu  t %9.3f  nu %.4f  piston v %+.2e  sweeps %4d  eta <= %.0f s",
-                static_cast<unsigned long long>(st_.step), world_->time(), m.nu, m.piston_vy,
-                world_->last_step().sweeps, eta);
-  if (o_.progress) {
-    const int width = 20;
-    const int filled = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\r[%.*s%*s] %s", filled, "####################", width - filled, "",
-                 line);
-    if (force) std::fprintf(stderr, "\n");
-  } else {
-    std::printf("%s\n", line);
-    std::fflush(stdout);
-  }
+  compacta::write_summary(dir_, *world_, box_, s_, st_, nu_max_, status, wall_seconds);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "runner.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "energy_books.hpp"
 #include "measure.hpp"
 #include "output_files.hpp"
+#include "output_schedule.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
 #include "progress.hpp"
@@ -31,11 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::uint64_t steps_for(double interval, double dt) {
-  if (interval <= 0.0) return 0;
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
-}
-
 class Run {
  public:
   Run(const Scenario& s, const RunOptions& o)
@@ -47,6 +42,10 @@ class Run {
  private:
   int begin();  // from the resolved scenario: packing, first outputs, first checkpoint, loop
   int loop();
+  std::string step();  // one step and its books; what went wrong, or "" when nothing did
+  int stop_diverged(const std::string& why);
+  void write_due_outputs(const OutputSchedule& every, bool running);
+  void write_final_outputs(const OutputSchedule& every);
   const char* finished_status() const { return st_.finished == 1 ? "finished" : "time_limit"; }
   void write_series_row();
   void write_profile();
@@ -209,47 +208,16 @@ int Run::resume() {
   return loop();
 }
 
+// The run, step by step: step, protocol, outputs, and the observer's and the tests' stops;
+// then the final outputs and summary.
 int Run::loop() {
-  const std::uint64_t series_every = steps_for(s_.output.series_interval, s_.time_step);
-  const std::uint64_t profile_every = steps_for(s_.output.profile_interval, s_.time_step);
-  const std::uint64_t vtk_every = steps_for(s_.output.vtk_interval, s_.time_step);
-  const std::uint64_t png_every = steps_for(s_.output.png_interval, s_.time_step);
-  const auto checkpoint_every = static_cast<std::uint64_t>(s_.output.checkpoint_steps);
+  const OutputSchedule every(s_);
   bool running = true;
   while (running) {
-    const PistonBefore before = piston_before(*world_, box_);
-    if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
-      const BodyId d = box_.disks.front();
-      world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
-    }
-    std::string why;
-    try {
-      world_->step();
-      ++st_.step;
-      ++steps_this_session_;
-      book_step(*world_, box_, s_, before, st_);
-      why = divergence(*world_, box_, s_, st_);
-    } catch (const std::runtime_error& e) {
-      // The engine refuses a state it cannot step (a periodic box narrower than what a body
-      // crosses in one step): a blow-up like any other.
-      why = std::string("the engine stopped: ") + e.what();
-    }
-    if (!why.empty()) {
-      files_.flush();
-      std::fprintf(stderr,
-                   "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
-                   "checkpoint is kept in %s\n",
-                   static_cast<unsigned long long>(st_.step), world_->time(), why.c_str(),
-                   (dir_ / "checkpoint.bin").c_str());
-      write_summary("diverged");
-      return kRunDiverged;
-    }
+    const std::string why = step();
+    if (!why.empty()) return stop_diverged(why);
     running = step_protocol(*world_, box_, s_, st_, nu_max_, files_);
-    if (series_every && st_.step % series_every == 0) write_series_row();
-    if (profile_every && st_.step % profile_every == 0) write_profile();
-    if (vtk_every && st_.step % vtk_every == 0) write_vtk_frame();
-    if (png_every && st_.step % png_every == 0) write_frame_picture();
-    if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
+    write_due_outputs(every, running);
     log_progress(false);
     if (o_.on_step && !o_.on_step(*world_, step_report(!running))) {
       files_.flush();
@@ -260,16 +228,61 @@ int Run::loop() {
       return kRunAborted;  // as if killed: no final outputs, files as they are
     }
   }
-  if (series_every == 0 || st_.step % series_every != 0) write_series_row();
-  if (vtk_every == 0 || st_.step % vtk_every != 0) write_vtk_frame();
-  if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
-  write_packing(dir_ / "final_packing.csv");
+  write_final_outputs(every);
   log_progress(true);
   // summary.json first: a checkpoint that says "finished" implies the summary exists (killed
   // between the two, --resume runs the end again from the last periodic checkpoint).
   write_summary(finished_status());
   write_checkpoint();  // the finished state, so --resume says it is done
   return kRunOk;
+}
+
+std::string Run::step() {
+  const PistonBefore before = piston_before(*world_, box_);
+  if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
+    const BodyId d = box_.disks.front();
+    world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
+  }
+  try {
+    world_->step();
+    ++st_.step;
+    ++steps_this_session_;
+    book_step(*world_, box_, s_, before, st_);
+    return divergence(*world_, box_, s_, st_);
+  } catch (const std::runtime_error& e) {
+    // The engine refuses a state it cannot step (a periodic box narrower than what a body
+    // crosses in one step): a blow-up like any other.
+    return std::string("the engine stopped: ") + e.what();
+  }
+}
+
+int Run::stop_diverged(const std::string& why) {
+  files_.flush();
+  std::fprintf(stderr,
+               "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
+               "checkpoint is kept in %s\n",
+               static_cast<unsigned long long>(st_.step), world_->time(), why.c_str(),
+               (dir_ / "checkpoint.bin").c_str());
+  write_summary("diverged");
+  return kRunDiverged;
+}
+
+void Run::write_due_outputs(const OutputSchedule& every, bool running) {
+  const std::uint64_t n = st_.step;
+  if (OutputSchedule::due(every.series, n)) write_series_row();
+  if (OutputSchedule::due(every.profile, n)) write_profile();
+  if (OutputSchedule::due(every.vtk, n)) write_vtk_frame();
+  if (OutputSchedule::due(every.png, n)) write_frame_picture();
+  // The last state is checkpointed once the summary is written (loop).
+  if (running && OutputSchedule::due(every.checkpoint, n)) write_checkpoint();
+}
+
+// The last state in the series and the frames, unless the schedule has just written it.
+void Run::write_final_outputs(const OutputSchedule& every) {
+  if (!OutputSchedule::due(every.series, st_.step)) write_series_row();
+  if (!OutputSchedule::due(every.vtk, st_.step)) write_vtk_frame();
+  if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
+  write_packing(dir_ / "final_packing.csv");
 }
 
 void Run::write_series_row() {

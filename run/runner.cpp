@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "checkpoint_file.hpp"
@@ -86,6 +87,7 @@ class Run {
   FolderLock lock_;
   std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
+
 int Run::start_fresh() {
   // Every check of the setup first (packing files read, packing built): a refused scenario
   // creates no folder.

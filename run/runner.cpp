@@ -1,30 +1,29 @@
 #include "runner.hpp"
 
-#include "rest_rule.hpp"
-
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
-#include "checkpoint.hpp"
+#include "checkpoint_file.hpp"
 #include "divergence.hpp"
+#include "energy_books.hpp"
 #include "measure.hpp"
-#include "observables.hpp"
 #include "output_files.hpp"
+#include "output_schedule.hpp"
 #include "packing_csv.hpp"
 #include "packing_setup.hpp"
+#include "progress.hpp"
+#include "protocol.hpp"
 #include "run_folder.hpp"
 #include "run_state.hpp"
 #include "scenario_io.hpp"
 #include "setup_check.hpp"
+#include "summary.hpp"
 #include "version.hpp"
 
 namespace compacta {
@@ -33,21 +32,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double level_stress_tilde(const Scenario& s, int level) {
-  const auto& p = s.protocol;
-  if (p.levels <= 1) return p.stress_start;
-  const double f = static_cast<double>(level) / (p.levels - 1);
-  return p.stress_start * std::pow(p.stress_end / p.stress_start, f);
-}
-
-std::uint64_t steps_for(double interval, double dt) {
-  if (interval <= 0.0) return 0;
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(interval / dt)));
-}
-
 class Run {
  public:
-  Run(const Scenario& s, const RunOptions& o) : s_(s), o_(o), dir_(o.out_dir) {}
+  Run(const Scenario& s, const RunOptions& o)
+      : s_(s), o_(o), dir_(o.out_dir), progress_(o.quiet, o.progress) {}
 
   int start_fresh();
   int resume();
@@ -55,20 +43,11 @@ class Run {
  private:
   int begin();  // from the resolved scenario: packing, first outputs, first checkpoint, loop
   int loop();
+  std::string step();  // one step and its books; what went wrong, or "" when nothing did
+  int stop_diverged(const std::string& why);
+  void write_due_outputs(const OutputSchedule& every, bool running);
+  void write_final_outputs(const OutputSchedule& every);
   const char* finished_status() const { return st_.finished == 1 ? "finished" : "time_limit"; }
-  void begin_protocol();
-  bool step_protocol();  // false when the run is over
-  // The stress the particles must carry at rest [force/length]: the applied stress plus the
-  // piston's weight per length.
-  double piston_load() const {
-    return st_.applied_stress +
-           s_.gravity * world_->mass(box_.piston) / world_->settings().period_x;
-  }
-  void after_step(double piston_y_before, double piston_vy_before);
-  double piston_kinetic_energy() const {
-    const double v = world_->velocity(box_.piston).y;
-    return 0.5 * world_->mass(box_.piston) * v * v;
-  }
   void write_series_row();
   void write_profile();
   void write_vtk_frame();
@@ -77,7 +56,8 @@ class Run {
   void write_packing(const fs::path& path) const;
   void write_checkpoint();
   void read_checkpoint();
-  void write_summary(const char* status);
+  void write_summary(const char* status) const;
+  void log_progress(bool force) { progress_.log(*world_, box_, s_, st_, nu_max_, started_, force); }
   RunStep step_report(bool last) const {
     return {.step = st_.step,
             .time = world_->time(),
@@ -87,9 +67,9 @@ class Run {
             .level = st_.level,
             .last = last};
   }
-  void log_progress(bool force);
-  void open_outputs(bool append);
-  void flush_outputs();
+  void open_outputs(bool append) {
+    files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
+  }
 
   Scenario s_;
   RunOptions o_;
@@ -99,34 +79,14 @@ class Run {
   RunState st_;
   std::vector<double> vtk_times_;
   double nu_max_ = 0.0;
-  double particle_area_ = 0.0;
   OutputFiles files_;
+  // Wall time since the last checkpoint (which adds it to st_.wall_seconds).
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_log_ = started_;
+  ProgressLog progress_;
   std::uint64_t steps_this_session_ = 0;
   FolderLock lock_;
   std::optional<Packing> packing_;  // the initial packing, once check_setup has built it
 };
-
-void Run::begin_protocol() {
-  const auto& p = s_.protocol;
-  const BodyId piston{st_.piston};
-  switch (p.kind) {
-    case ProtocolKind::shock:
-    case ProtocolKind::vmin:
-      st_.applied_stress = sigma_of(s_, p.stress);
-      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
-      break;
-    case ProtocolKind::strain:
-      st_.applied_stress = 0.0;
-      world_->set_piston_velocity(piston, -p.velocity);
-      break;
-    case ProtocolKind::quasistatic:
-      st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, 0));
-      world_->set_piston_force(piston, st_.applied_stress * world_->settings().period_x);
-      break;
-  }
-}
 
 int Run::start_fresh() {
   // Every check of the setup first (packing files read, packing built): a refused scenario
@@ -174,10 +134,10 @@ int Run::begin() {
   st_.piston = box_.piston.index;
   st_.period_x = packing.period_x;
   nu_max_ = s_.analysis.nu_max;
-  begin_protocol();
+  begin_protocol(*world_, s_, st_);
   const Measurement m = measure(*world_, box_, nu_max_);
   st_.initial_kinetic = m.kinetic_energy;
-  st_.initial_piston_kinetic = piston_kinetic_energy();
+  st_.initial_piston_kinetic = piston_kinetic_energy(*world_, box_);
   st_.initial_nu = m.nu;
   st_.initial_z = m.z;
   open_outputs(false);
@@ -250,51 +210,19 @@ int Run::resume() {
   return loop();
 }
 
+// The run, step by step: step, protocol, outputs, and the observer's and the tests' stops;
+// then the final outputs and summary.
 int Run::loop() {
-  const std::uint64_t series_every = steps_for(s_.output.series_interval, s_.time_step);
-  const std::uint64_t profile_every = steps_for(s_.output.profile_interval, s_.time_step);
-  const std::uint64_t vtk_every = steps_for(s_.output.vtk_interval, s_.time_step);
-  const std::uint64_t png_every = steps_for(s_.output.png_interval, s_.time_step);
-  const auto checkpoint_every = static_cast<std::uint64_t>(s_.output.checkpoint_steps);
+  const OutputSchedule every(s_);
   bool running = true;
   while (running) {
-    const double y_before = world_->position(box_.piston).y;
-    const double vy_before = world_->velocity(box_.piston).y;
-    if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
-      const BodyId d = box_.disks.front();
-      world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
-    }
-    std::string why;
-    try {
-      world_->step();
-      ++st_.step;
-      ++steps_this_session_;
-      after_step(y_before, vy_before);
-      why = divergence(*world_, box_, s_, st_);
-    } catch (const std::runtime_error& e) {
-      // The engine refuses a state it cannot step (a periodic box narrower than what a body
-      // crosses in one step): a blow-up like any other.
-      why = std::string("the engine stopped: ") + e.what();
-    }
-    if (!why.empty()) {
-      flush_outputs();
-      std::fprintf(stderr,
-                   "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
-                   "checkpoint is kept in %s\n",
-                   static_cast<unsigned long long>(st_.step), world_->time(), why.c_str(),
-                   (dir_ / "checkpoint.bin").c_str());
-      write_summary("diverged");
-      return kRunDiverged;
-    }
-    running = step_protocol();
-    if (series_every && st_.step % series_every == 0) write_series_row();
-    if (profile_every && st_.step % profile_every == 0) write_profile();
-    if (vtk_every && st_.step % vtk_every == 0) write_vtk_frame();
-    if (png_every && st_.step % png_every == 0) write_frame_picture();
-    if (running && checkpoint_every && st_.step % checkpoint_every == 0) write_checkpoint();
+    const std::string why = step();
+    if (!why.empty()) return stop_diverged(why);
+    running = step_protocol(*world_, box_, s_, st_, nu_max_, files_);
+    write_due_outputs(every, running);
     log_progress(false);
     if (o_.on_step && !o_.on_step(*world_, step_report(!running))) {
-      flush_outputs();
+      files_.flush();
       return kRunAborted;
     }
     if (o_.abort_after_steps >= 0 &&
@@ -302,10 +230,7 @@ int Run::loop() {
       return kRunAborted;  // as if killed: no final outputs, files as they are
     }
   }
-  if (series_every == 0 || st_.step % series_every != 0) write_series_row();
-  if (vtk_every == 0 || st_.step % vtk_every != 0) write_vtk_frame();
-  if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
-  write_packing(dir_ / "final_packing.csv");
+  write_final_outputs(every);
   log_progress(true);
   // summary.json first: a checkpoint that says "finished" implies the summary exists (killed
   // between the two, --resume runs the end again from the last periodic checkpoint).
@@ -314,103 +239,56 @@ int Run::loop() {
   return kRunOk;
 }
 
-void Run::after_step(double y_before, double vy_before) {
-  const double dy = world_->position(box_.piston).y - y_before;
-  // Work of the piston on the particles: the force the particles feel from it times its
-  // displacement (positive when it compresses).
-  const Vec2 on_piston = world_->contact_force_on(box_.piston);
-  const double work = -on_piston.y * dy;
-  st_.piston_work += work;
-  // The piston's own book (docs/formats.md, "Energy books"). Implicit Euler moves it by
-  // Δy = Δt v⁺, so M_p (v⁺ − v⁻) v⁺ = ΔE_kin,p + ½ M_p (v⁺ − v⁻)²: the drive's and gravity's work
-  // on it equals the work it passes on, its kinetic energy gained and ½ M_p (Δv)², the energy
-  // the scheme dissipates in the velocity jumps of impacts. A prescribed velocity takes from its
-  // drive exactly what it passes on.
-  if (s_.protocol.kind == ProtocolKind::strain) {
-    st_.drive_work += work;
-  } else {
-    const double m_p = world_->mass(box_.piston);
-    const double dv = world_->velocity(box_.piston).y - vy_before;
-    st_.drive_work += st_.applied_stress * world_->settings().period_x * -dy;
-    st_.piston_gravity_work += m_p * -s_.gravity * dy;
-    st_.piston_impact_loss += 0.5 * m_p * dv * dv;
+std::string Run::step() {
+  const PistonBefore before = piston_before(*world_, box_);
+  if (o_.fault_at_step >= 0 && st_.step == static_cast<std::uint64_t>(o_.fault_at_step)) {
+    const BodyId d = box_.disks.front();
+    world_->set_velocity(d, {o_.fault_velocity, 0.0}, 0.0);  // test hook: a blow-up
   }
-  if (s_.gravity != 0.0) {
-    const double dt = s_.time_step;
-    for (const BodyId d : box_.disks) {
-      st_.gravity_work += world_->mass(d) * (-s_.gravity) * world_->velocity(d).y * dt;
-    }
+  try {
+    world_->step();
+    ++st_.step;
+    ++steps_this_session_;
+    book_step(*world_, box_, s_, before, st_);
+    return divergence(*world_, box_, s_, st_);
+  } catch (const std::runtime_error& e) {
+    // The engine refuses a state it cannot step (a periodic box narrower than what a body
+    // crosses in one step): a blow-up like any other.
+    return std::string("the engine stopped: ") + e.what();
   }
 }
 
-bool Run::step_protocol() {
-  const auto& p = s_.protocol;
-  // Only what the protocol decides on, every step: kinetic energy, piston velocity, ν, and the
-  // stress on the piston. The full Measurement is taken for outputs.
-  const double n = static_cast<double>(box_.disks.size());
-  const double piston_vy = world_->velocity(box_.piston).y;
-  const double nu = solid_fraction(*world_, box_);
-  // At rest (docs/formats.md, protocol.rest_*, rest_rule.hpp): the packing does not move and
-  // the piston is held by the particles with the applied stress. A kinetic criterion alone
-  // accepts a still packing whose forces are far from balance.
-  const RestSample sample{.piston_y = world_->position(box_.piston).y,
-                          .piston_vy = piston_vy,
-                          .kinetic = packing_kinetic_energy(*world_, box_) / n,
-                          .piston_stress = piston_contact_stress(*world_, box_),
-                          .converged = world_->last_step().converged};
-  const bool at_rest =
-      rest_after_step(p.rest_rule, rest_bounds(s_, piston_load()), sample, st_.rest);
-  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
-  const bool out_of_time = level_time >= p.max_time;
-  switch (p.kind) {
-    case ProtocolKind::shock:
-    case ProtocolKind::vmin:
-      if (at_rest || out_of_time) {
-        st_.finished = at_rest ? 1 : 2;
-        if (p.kind == ProtocolKind::vmin) nu_max_ = nu;
-        return false;
-      }
-      return true;
-    case ProtocolKind::strain: {
-      const double sigma_tilde_y = sigma_tilde_of(s_, piston_contact_stress(*world_, box_));
-      if (nu >= p.final_solid_fraction || sigma_tilde_y >= p.max_stress || out_of_time) {
-        st_.finished = out_of_time ? 2 : 1;
-        return false;
-      }
-      return true;
-    }
-    case ProtocolKind::quasistatic:
-      if (!(at_rest || out_of_time)) return true;
-      {
-        // Record the relaxed state of this level (levels.csv), then raise the stress.
-        const double sigma_tilde = level_stress_tilde(s_, st_.level);
-        files_.write_level(st_.level, sigma_tilde, measure(*world_, box_, nu_max_), at_rest, s_);
-        ++st_.level;
-        if (st_.level >= p.levels) {
-          st_.finished = 1;
-          return false;
-        }
-        st_.level_start_step = st_.step;
-        st_.rest = {};
-        st_.applied_stress = sigma_of(s_, level_stress_tilde(s_, st_.level));
-        world_->set_piston_force(box_.piston, st_.applied_stress * world_->settings().period_x);
-        return true;
-      }
-  }
-  return false;
-}
-
-void Run::open_outputs(bool append) {
-  files_.open(dir_, append, st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
-}
-
-void Run::flush_outputs() {
+int Run::stop_diverged(const std::string& why) {
   files_.flush();
+  std::fprintf(stderr,
+               "compacta: the run diverged at step %llu (t = %g): %s\nthe last good "
+               "checkpoint is kept in %s\n",
+               static_cast<unsigned long long>(st_.step), world_->time(), why.c_str(),
+               (dir_ / "checkpoint.bin").c_str());
+  write_summary("diverged");
+  return kRunDiverged;
+}
+
+void Run::write_due_outputs(const OutputSchedule& every, bool running) {
+  const std::uint64_t n = st_.step;
+  if (OutputSchedule::due(every.series, n)) write_series_row();
+  if (OutputSchedule::due(every.profile, n)) write_profile();
+  if (OutputSchedule::due(every.vtk, n)) write_vtk_frame();
+  if (OutputSchedule::due(every.png, n)) write_frame_picture();
+  // The last state is checkpointed once the summary is written (loop).
+  if (running && OutputSchedule::due(every.checkpoint, n)) write_checkpoint();
+}
+
+// The last state in the series and the frames, unless the schedule has just written it.
+void Run::write_final_outputs(const OutputSchedule& every) {
+  if (!OutputSchedule::due(every.series, st_.step)) write_series_row();
+  if (!OutputSchedule::due(every.vtk, st_.step)) write_vtk_frame();
+  if (s_.output.png) write_picture(*world_, box_, dir_ / "final.png");
+  write_packing(dir_ / "final_packing.csv");
 }
 
 void Run::write_series_row() {
   const Measurement m = measure(*world_, box_, nu_max_);
-  const double energy_in = st_.piston_work + st_.gravity_work;
   SeriesRow row;
   row.step = st_.step;
   row.m = m;
@@ -418,8 +296,8 @@ void Run::write_series_row() {
   row.stress_scale = stress_scale(s_);
   row.piston_work = st_.piston_work;
   row.gravity_work = st_.gravity_work;
-  row.dissipated = energy_in - (m.kinetic_energy - st_.initial_kinetic);
-  row.piston_kinetic = piston_kinetic_energy();
+  row.dissipated = dissipated_energy(st_, m.kinetic_energy);
+  row.piston_kinetic = piston_kinetic_energy(*world_, box_);
   row.drive_work = st_.drive_work;
   row.piston_gravity_work = st_.piston_gravity_work;
   row.piston_impact_loss = st_.piston_impact_loss;
@@ -455,152 +333,31 @@ void Run::write_packing(const fs::path& path) const {
 }
 
 void Run::write_checkpoint() {
-  flush_outputs();
+  files_.flush();
   files_.sizes(st_.series_bytes, st_.profiles_bytes, st_.levels_bytes);
   st_.wall_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   started_ = std::chrono::steady_clock::now();
-  Checkpoint c;
-  c.scenario_hash = fnv1a(write_scenario(s_));
-  c.run = st_;
-  c.nu_max = nu_max_;
-  c.vtk_times = vtk_times_;
-  std::ostringstream world(std::ios::binary);
-  world_->write_state(world);
-  c.world_state = world.str();
-  write_text_atomically(dir_ / "checkpoint.bin", encode_checkpoint(c));
+  write_checkpoint_file(dir_, s_, *world_, st_, nu_max_, vtk_times_);
 }
 
 void Run::read_checkpoint() {
-  const fs::path path = dir_ / "checkpoint.bin";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CheckpointError(path.string() + ": cannot open");
-  const std::string bytes{std::istreambuf_iterator<char>(in), {}};
-  const Checkpoint c = decode_checkpoint(bytes);
-  if (c.scenario_hash != fnv1a(write_scenario(s_))) {
-    throw CheckpointError(
-        "scenario.toml is not the scenario this checkpoint was written with (edited or "
-        "corrupt)");
-  }
-  // A World with the scenario's settings, then its complete state from the checkpoint.
-  auto world = std::make_unique<World>(world_settings(s_, c.run.period_x));
-  restore_world(c, *world);
-  // The CSV files are cut back to the recorded sizes: they must be at least that long.
-  const std::pair<const char*, std::uint64_t> files[] = {{"series.csv", c.run.series_bytes},
-                                                         {"profiles.csv", c.run.profiles_bytes},
-                                                         {"levels.csv", c.run.levels_bytes}};
-  for (const auto& [name, bytes_recorded] : files) {
-    std::error_code ec;
-    const auto size = fs::file_size(dir_ / name, ec);
-    if (ec || size < bytes_recorded) {
-      throw CheckpointError(std::string(name) + " is missing or shorter than the checkpoint " +
-                            "records (" + std::to_string(bytes_recorded) + " bytes)");
-    }
-  }
-  st_ = c.run;
-  nu_max_ = c.nu_max;
-  vtk_times_ = c.vtk_times;
-  world_ = std::move(world);
+  ResumePoint r = read_checkpoint_file(dir_, s_);
+  st_ = r.checkpoint.run;
+  nu_max_ = r.checkpoint.nu_max;
+  vtk_times_ = std::move(r.checkpoint.vtk_times);
+  world_ = std::move(r.world);
   box_.floor = {st_.floor};
   box_.piston = {st_.piston};
   box_.disks.clear();
   for (const auto d : world_->bodies().disks) box_.disks.push_back({d});
 }
 
-void Run::write_summary(const char* status) {
-  const Measurement m = measure(*world_, box_, nu_max_);
-  const RunStats& r = world_->run_stats();
-  nlohmann::ordered_json j;
-  j["compacta_version"] = version();
-  j["status"] = status;
-  j["at_rest"] = st_.finished == 1;
-  j["protocol"] = scenario_value(s_, "protocol.kind");
-  j["particles"] = box_.disks.size();
-  j["period_x"] = world_->settings().period_x;
-  j["time"] = world_->time();
-  j["steps"] = r.steps;
-  j["steps_at_sweep_cap"] = r.steps_at_cap;
-  j["mean_sweeps"] = r.steps ? static_cast<double>(r.sweeps) / static_cast<double>(r.steps) : 0.0;
-  j["max_sweeps_in_a_step"] = r.max_sweeps_in_a_step;
-  // The contact-law residual relative to the mean force (docs/physics.md M11b).
-  j["law_residual"] = {
-      {"max", r.max_law_residual},
-      {"mean", r.steps ? r.sum_law_residual_mean / static_cast<double>(r.steps) : 0.0}};
-  j["wall_time_s"] =
+void Run::write_summary(const char* status) const {
+  const double wall_seconds =
       st_.wall_seconds +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  j["initial"] = {{"nu", st_.initial_nu}, {"z", st_.initial_z}};
-  nlohmann::ordered_json f;
-  f["nu"] = m.nu;
-  f["volume_excess"] = m.volume_excess >= 0 ? nlohmann::ordered_json(m.volume_excess) : nullptr;
-  f["nu_max"] = nu_max_ > 0 ? nlohmann::ordered_json(nu_max_) : nullptr;
-  f["sigma_applied"] = st_.applied_stress;
-  f["sigma_tilde_applied"] = sigma_tilde_of(s_, st_.applied_stress);
-  f["sigma_x"] = m.sigma_xx;
-  f["sigma_y"] = m.sigma_yy;
-  f["sigma_tilde_x"] = sigma_tilde_of(s_, m.sigma_xx);
-  f["sigma_tilde_y"] = sigma_tilde_of(s_, m.sigma_yy);
-  f["sigma_tilde_piston"] = sigma_tilde_of(s_, m.sigma_piston);
-  // σ on the piston over the load it must carry at rest (1 when balanced; null without load).
-  f["piston_balance"] =
-      piston_load() > 0 ? nlohmann::ordered_json(m.sigma_piston / piston_load()) : nullptr;
-  f["last_step_converged"] = world_->last_step().converged;
-  // The settled rest rule's last window (docs/formats.md): its mean piston speed, kinetic
-  // energy per particle and piston stress over the load. The instantaneous balance above
-  // jitters with the solver's tolerance; these means are what the rule tested.
-  if (st_.rest.windows > 0) {
-    f["rest_window"] = {
-        {"piston_speed", st_.rest.last_speed},
-        {"kinetic_energy_per_particle", st_.rest.last_kinetic},
-        {"piston_balance", piston_load() > 0
-                               ? nlohmann::ordered_json(st_.rest.last_stress / piston_load())
-                               : nullptr}};
-  }
-  f["z"] = m.z;
-  f["z_no_rattlers"] = m.z_no_rattlers;
-  f["necks"] = m.necks;
-  f["kinetic_energy"] = m.kinetic_energy;
-  f["piston_work"] = st_.piston_work;
-  f["dissipated_energy"] =
-      st_.piston_work + st_.gravity_work - (m.kinetic_energy - st_.initial_kinetic);
-  f["gravity_work"] = st_.gravity_work;
-  f["piston_kinetic_energy"] = piston_kinetic_energy();
-  f["drive_work"] = st_.drive_work;
-  f["piston_gravity_work"] = st_.piston_gravity_work;
-  f["piston_impact_loss"] = st_.piston_impact_loss;
-  j["final"] = f;
-  j["necks_formed"] = r.necks_formed;
-  j["necks_broken"] = r.necks_broken;
-  if (s_.protocol.kind == ProtocolKind::quasistatic) j["levels_file"] = "levels.csv";
-  write_text_atomically(dir_ / "summary.json", j.dump(2) + "\n");
-}
-
-void Run::log_progress(bool force) {
-  if (o_.quiet) return;
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_log_).count();
-  if (!force && since < (o_.progress ? 0.2 : 5.0)) return;
-  last_log_ = now;
-  const Measurement m = measure(*world_, box_, nu_max_);
-  const double elapsed = std::chrono::duration<double>(now - started_).count();
-  const double level_time = static_cast<double>(st_.step - st_.level_start_step) * s_.time_step;
-  const double frac = std::min(1.0, level_time / s_.protocol.max_time);
-  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0.0;
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "step %9llu  t %9.3f  nu %.4f  piston v %+.2e  sweeps %4d  eta <= %.0f s",
-                static_cast<unsigned long long>(st_.step), world_->time(), m.nu, m.piston_vy,
-                world_->last_step().sweeps, eta);
-  if (o_.progress) {
-    const int width = 20;
-    const int filled = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\r[%.*s%*s] %s", filled, "####################", width - filled, "",
-                 line);
-    if (force) std::fprintf(stderr, "\n");
-  } else {
-    std::printf("%s\n", line);
-    std::fflush(stdout);
-  }
+  compacta::write_summary(dir_, *world_, box_, s_, st_, nu_max_, status, wall_seconds);
 }
 
 }  // namespace

@@ -171,7 +171,8 @@ void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F 
       [=](Scenario& s) -> double& { return ref(s).friction; }, 0.0, 1e4));
   keys.push_back(real(
       prefix + ".rolling_friction", "1",
-      "rolling friction coefficient mu_r (threshold mu_r rbar (R_n + F_c))",
+      "rolling friction coefficient mu_r (threshold mu_r rbar times the normal force of "
+      "rolling_law)",
       [=](Scenario& s) -> double& { return ref(s).rolling_friction; }, 0.0, 1e4));
   keys.push_back(choice<RollingLaw>(
       prefix + ".rolling_law",

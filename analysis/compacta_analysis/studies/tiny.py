@@ -15,6 +15,7 @@ import hashlib
 import json
 
 from .. import report as report_mod
+from .. import scenario_toml
 from ..report import Report
 from ..runs import RunSpec
 from . import common
@@ -23,6 +24,13 @@ COUNT, ASPECT, MASS = 40, 2.0, 0.5
 SEEDS = [1, 2]
 STRESSES = [1e-2, 1.0, 1e2]
 MAX_TIME = 300.0
+# The tiny study's own numerics, fixed here so that its runs keep lasting about a second when
+# the studies' numerics get faster (the executor tests signal runs while they are going).
+TOLERANCE = 1e-4
+
+
+def time_step(sigma: float) -> float:
+    return 5e-3 * min(1.0, sigma**-0.5)
 
 
 def plan(quick: bool = True) -> list[RunSpec]:  # noqa: ARG001 (one size)
@@ -31,11 +39,14 @@ def plan(quick: bool = True) -> list[RunSpec]:  # noqa: ARG001 (one size)
         packing = common.ballistic(COUNT, ASPECT, seed, MASS)
         for s in STRESSES:
             # Low stress creeps longest: the cost is the measured one (≈ steps).
-            specs.append(RunSpec(f"s{seed}_{common.sigma_id(s)}",
-                                 common.shock(packing, s, MAX_TIME),
+            sc = common.shock(packing, s, MAX_TIME,
+                              solver={"tolerance": TOLERANCE, "time_step": time_step(s)})
+            specs.append(RunSpec(f"s{seed}_{common.sigma_id(s)}", sc,
                                  cost=COUNT * (1 + 0.3 * abs(s)**-0.1),
                                  meta={"seed": seed, "kind": "shock", "sigma": s}))
-        specs.append(RunSpec(f"s{seed}_vmin", common.vmin(packing, MAX_TIME), cost=COUNT * 0.9,
+        vm = scenario_toml.merge(common.vmin(packing, MAX_TIME),
+                                 {"solver": {"tolerance": TOLERANCE, "time_step": 5e-3}})
+        specs.append(RunSpec(f"s{seed}_vmin", vm, cost=COUNT * 0.9,
                              meta={"seed": seed, "kind": "vmin"}))
     return specs
 

@@ -25,8 +25,9 @@ def main(argv: list[str] | None = None) -> int:
     st.add_argument(
         "--demo",
         action="store_true",
-        help="shock only: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 "
-        "per decade (make demo; ~10 minutes on 2 cores)",
+        help="shock: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 per "
+        "decade (make demo; ~10 minutes on 2 cores); quasistatic: N = 242, 2 seeds, 17 levels "
+        "10⁻⁴…10^1.5 (~3 CPU-minutes)",
     )
     st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"
@@ -91,8 +92,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:12s} {doc[0] if doc else ''}")
         return 0
 
-    if args.demo and (args.name != "shock" or args.quick):
-        print("error: --demo is a size of the shock study (without --quick)", file=sys.stderr)
+    if args.demo and (args.name not in ("shock", "quasistatic") or args.quick):
+        print("error: --demo is a size of the shock and quasistatic studies (without --quick)",
+              file=sys.stderr)
         return 2
     try:
         exe = None if args.analyse_only else find_compacta(args.compacta)

@@ -29,21 +29,24 @@ from ..runs import RunSpec
 from . import common
 
 
-def settings(quick: bool) -> dict:
+def settings(quick: bool, demo: bool = False) -> dict:
+    """quick: N = 60, one seed; demo: the paper's system A (N = 242), two seeds, the quick
+    levels (about 3 CPU-minutes); full: N = 1000, three seeds, 43 levels up to σ̃ = 10³."""
+    small = quick or demo
     return {
-        "count": 60 if quick else 1000,
+        "count": 60 if quick else (242 if demo else 1000),
         "aspect_ratio": 1.0,
         "mass_ratio": 0.1,
-        "seeds": [1] if quick else [1, 2, 3],
+        "seeds": [1] if quick else ([1, 2] if demo else [1, 2, 3]),
         "stress_start": 1e-4,
-        "stress_end": 10**1.5 if quick else 1e3,
-        "levels": 17 if quick else 43,  # 3 (6) levels per decade
-        "level_time": 100.0 if quick else 600.0,
+        "stress_end": 10**1.5 if small else 1e3,
+        "levels": 17 if small else 43,  # 3 (6) levels per decade
+        "level_time": 100.0 if small else 600.0,
     }
 
 
-def plan(quick: bool) -> list[RunSpec]:
-    s = settings(quick)
+def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
+    s = settings(quick, demo)
     specs = []
     for seed in s["seeds"]:
         packing = common.ballistic(s["count"], s["aspect_ratio"], seed, s["mass_ratio"])
@@ -97,14 +100,14 @@ def shock_reference(ctx: common.Context) -> dict | None:
 
 
 def run(ctx: common.Context) -> dict:
-    specs = plan(ctx.quick)
+    specs = plan(ctx.quick, bool(ctx.options.get("demo")))
     ctx.execute(specs, "quasistatic")
     return analyse(ctx, specs)
 
 
 def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
-    specs = specs or plan(ctx.quick)
-    s = settings(ctx.quick)
+    specs = specs or plan(ctx.quick, bool(ctx.options.get("demo")))
+    s = settings(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, specs)
     rep = Report("Quasi-static compaction (paper Secs. 7-8)")
     samples = []

@@ -27,7 +27,7 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="shock: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 per "
         "decade (make demo; ~10 minutes on 2 cores); quasistatic: N = 242, 2 seeds, 17 levels "
-        "10⁻⁴…10^1.5 (~3 CPU-minutes)",
+        "10⁻⁴…10^1.5 (~3 CPU-minutes); strain: N = 242, 3 seeds, v = 0.1",
     )
     st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"
@@ -92,8 +92,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:12s} {doc[0] if doc else ''}")
         return 0
 
-    if args.demo and (args.name not in ("shock", "quasistatic") or args.quick):
-        print("error: --demo is a size of the shock and quasistatic studies (without --quick)",
+    if args.demo and (args.name not in ("shock", "quasistatic", "strain") or args.quick):
+        print("error: --demo is a size of the shock, quasistatic and strain studies (without --quick)",
               file=sys.stderr)
         return 2
     try:

@@ -23,21 +23,23 @@ from ..runs import RunSpec
 from . import common
 
 
-def settings(quick: bool) -> dict:
+def settings(quick: bool, demo: bool = False) -> dict:
+    """quick: N = 60, 2 seeds; demo: the paper's system A (N = 242), 3 seeds, v = 0.1; full:
+    N = 1000, 4 seeds, three speeds (the quasi-static limit)."""
     return {
-        "count": 60 if quick else 1000,
+        "count": 60 if quick else (242 if demo else 1000),
         "aspect_ratio": 1.0,
-        "seeds": [1, 2] if quick else [1, 2, 3, 4],
-        "velocities": [0.1] if quick else [0.02, 0.05, 0.1],
+        "seeds": [1, 2] if quick else ([1, 2, 3] if demo else [1, 2, 3, 4]),
+        "velocities": [0.1] if quick or demo else [0.02, 0.05, 0.1],
         "final_solid_fraction": 0.75,
-        "max_stress": 30.0 if quick else 100.0,
+        "max_stress": 30.0 if quick or demo else 100.0,
         "block": 10,  # rows of series.csv (output.series_interval each) per average
         "stress_min": 1e-2,
     }
 
 
-def plan(quick: bool) -> list[RunSpec]:
-    s = settings(quick)
+def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
+    s = settings(quick, demo)
     specs = []
     h = common.deposit_height(s["count"], s["aspect_ratio"])
     for v in s["velocities"]:
@@ -77,14 +79,14 @@ def blocks(series: dict[str, np.ndarray], n: int) -> tuple[np.ndarray, np.ndarra
 
 
 def run(ctx: common.Context) -> dict:
-    specs = plan(ctx.quick)
+    specs = plan(ctx.quick, bool(ctx.options.get("demo")))
     ctx.execute(specs, "strain")
     return analyse(ctx, specs)
 
 
 def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
-    specs = specs or plan(ctx.quick)
-    s = settings(ctx.quick)
+    specs = specs or plan(ctx.quick, bool(ctx.options.get("demo")))
+    s = settings(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, specs)
     rep = Report("Strain-controlled compaction: σ_x against σ_y (paper Fig. 5)")
     results = []

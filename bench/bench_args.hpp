@@ -7,6 +7,7 @@
 #include <string>
 
 #include "settings.hpp"
+#include "shock_scene.hpp"
 
 namespace compacta::bench {
 
@@ -80,6 +81,16 @@ inline const char* order_name(SweepOrder o) {
       return "symmetric_y";
   }
   return "?";
+}
+
+// The scene flags every shock benchmark takes, each defaulting to what `bs` holds:
+// --sigma σ̃, --count N, --period L_x, --mu μ, --mu-r μ_r.
+inline void read_shock_scene(const Args& args, ShockBenchSettings& bs) {
+  bs.stress_tilde = args.real("--sigma", bs.stress_tilde);
+  bs.count = args.integer("--count", bs.count);
+  bs.period_x = args.real("--period", bs.period_x);
+  bs.friction = args.real("--mu", bs.friction);
+  bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
 }
 
 }  // namespace compacta::bench

@@ -5,7 +5,8 @@
 // and of the contacts' normal forces against the reference (mean absolute, relative to the mean
 // |v_y| and the mean |R_n| of the reference) and the contact-law residual (M11b)
 // (docs/performance.md, "What keeps the sweeps per step high").
-//   compacta-bench-error [--sigma 1] [--count 1000] [--at 3000] [--mu 0.3] [--mu-r 0.1]
+//   compacta-bench-error [--sigma 1] [--count 1000] [--period 80] [--at 3000] [--mu 0.3]
+//                        [--mu-r 0.1]
 //                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
 //                        [--max-k 1024] [--acceleration none|anderson|tresca] [--depth 5]
 // (the accelerations apply to the k-sweep solves, not to the reference).
@@ -22,10 +23,7 @@ using namespace compacta::bench;
 int main(int argc, char** argv) {
   const Args args(argc, argv);
   ShockBenchSettings bs;
-  bs.stress_tilde = args.real("--sigma", 1.0);
-  bs.count = args.integer("--count", 1000);
-  bs.friction = args.real("--mu", bs.friction);
-  bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
+  read_shock_scene(args, bs);
   const int at = args.integer("--at", 3000);
   const int max_k = args.integer("--max-k", 1024);
   ShockScene scene = make_shock_scene(shock_scenario(bs));

@@ -25,9 +25,7 @@ using namespace compacta::bench;
 int main(int argc, char** argv) {
   const Args args(argc, argv);
   ShockBenchSettings bs;
-  bs.stress_tilde = args.real("--sigma", 1.0);
-  bs.count = args.integer("--count", bs.count);
-  bs.period_x = args.real("--period", bs.period_x);
+  read_shock_scene(args, bs);
   bs.seed = static_cast<std::uint64_t>(args.integer("--seed", 12345));
   bs.solver.tolerance = args.real("--tolerance", bs.solver.tolerance);
   bs.solver.max_sweeps = args.integer("--max-sweeps", bs.solver.max_sweeps);
@@ -38,8 +36,6 @@ int main(int argc, char** argv) {
   bs.solver.anderson_depth = args.integer("--depth", bs.solver.anderson_depth);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
   bs.time_step = args.real("--dt", bs.time_step);
-  bs.friction = args.real("--mu", bs.friction);
-  bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
   if (const char* r = args.find("--rest-rule")) {
     bs.rest_rule = std::string(r) == "strict" ? RestRule::strict : RestRule::settled;
   }

@@ -31,13 +31,11 @@ struct Variant {
 int main(int argc, char** argv) {
   const Args args(argc, argv);
   ShockBenchSettings bs;
-  bs.stress_tilde = args.real("--sigma", 1.0);
-  bs.count = args.integer("--count", 400);
-  bs.period_x = args.real("--period", 40.0);
+  bs.count = 400;  // this benchmark's scene: 400 disks, L_x = 40
+  bs.period_x = 40.0;
+  read_shock_scene(args, bs);
   bs.solver.tolerance = args.real("--tolerance", bs.solver.tolerance);
   bs.solver.max_sweeps = args.integer("--max-sweeps", bs.solver.max_sweeps);
-  bs.friction = args.real("--mu", bs.friction);
-  bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
   const int at = args.integer("--at", 6000);
   const int steps = args.integer("--steps", 20);
   ShockScene scene = make_shock_scene(shock_scenario(bs));

@@ -57,6 +57,7 @@ class Args {
     if (!std::strcmp(v, "none")) return SolverAcceleration::none;
     if (!std::strcmp(v, "anderson")) return SolverAcceleration::anderson;
     if (!std::strcmp(v, "tresca")) return SolverAcceleration::tresca;
+    if (!std::strcmp(v, "mprgp")) return SolverAcceleration::mprgp;
     throw std::invalid_argument(std::string("unknown --acceleration ") + v);
   }
 

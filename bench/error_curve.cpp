@@ -8,7 +8,8 @@
 //   compacta-bench-error [--sigma 1] [--count 1000] [--period 80] [--at 3000] [--mu 0.3]
 //                        [--mu-r 0.1]
 //                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
-//                        [--max-k 1024] [--acceleration none|anderson|tresca] [--depth 5]
+//                        [--max-k 1024] [--acceleration none|anderson|tresca|mprgp] [--depth 5]
+//                        [--inner 50]
 // (the accelerations apply to the k-sweep solves, not to the reference).
 #include <cmath>
 #include <cstdio>
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     fixed.min_sweeps = fixed.max_sweeps = k;
     fixed.acceleration = args.acceleration(SolverAcceleration::none);
     fixed.anderson_depth = args.integer("--depth", fixed.anderson_depth);
+    fixed.tresca_sweeps = args.integer("--inner", fixed.tresca_sweeps);
     t.set_solver(fixed);
     const StepStats st = t.step();
     double dv = 0.0, dw = 0.0;

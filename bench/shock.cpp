@@ -4,7 +4,8 @@
 //                        [--threads 1] [--order
 //                        symmetric_y|random_each_sweep|random_each_step|fixed]
 //                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]
-//                        [--acceleration anderson|none] [--depth 5] [--solver-seed 0]
+//                        [--acceleration none|anderson|tresca|mprgp] [--depth 5] [--inner 50]
+//                        [--solver-seed 0]
 //                        [--dt 5e-3] [--max-steps 200000]
 // Prints one line of key=value pairs.
 #include <sys/resource.h>
@@ -17,6 +18,7 @@
 #include "bench_args.hpp"
 #include "measure.hpp"
 #include "observables.hpp"
+#include "settings_fields.hpp"
 #include "shock_scene.hpp"
 
 using namespace compacta;
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
   bs.solver.order = args.order(bs.solver.order);
   bs.solver.acceleration = args.acceleration(bs.solver.acceleration);
   bs.solver.anderson_depth = args.integer("--depth", bs.solver.anderson_depth);
+  bs.solver.tresca_sweeps = args.integer("--inner", bs.solver.tresca_sweeps);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
   bs.time_step = args.real("--dt", bs.time_step);
   if (const char* r = args.find("--rest-rule")) {
@@ -87,10 +90,8 @@ int main(int argc, char** argv) {
       "sweeps_p90=%d sweeps_max=%d steps_at_cap=%llu necks_formed=%llu necks_broken=%llu "
       "max_rss_kib=%ld law_residual_max=%.3g law_residual_mean=%.3g\n",
       bs.count, bs.stress_tilde, method_name(bs.solver.method), bs.solver.threads,
-      order_name(bs.solver.order),
-      bs.solver.acceleration == SolverAcceleration::anderson ? "anderson" : "none",
-      bs.solver.tolerance, bs.solver.max_sweeps, at_rest ? 1 : 0,
-      static_cast<unsigned long long>(r.steps), w.time(),
+      order_name(bs.solver.order), enum_name(bs.solver.acceleration), bs.solver.tolerance,
+      bs.solver.max_sweeps, at_rest ? 1 : 0, static_cast<unsigned long long>(r.steps), w.time(),
       std::chrono::duration<double>(t1 - t0).count(), nu0, m.nu, m.z,
       static_cast<unsigned long long>(r.sweeps),
       static_cast<double>(r.sweeps) / static_cast<double>(std::max<std::uint64_t>(1, r.steps)),

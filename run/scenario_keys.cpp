@@ -320,7 +320,7 @@ std::vector<ScenarioKey> make_keys() {
       [](Scenario& s) -> SolverMethod& { return s.solver.method; }, options_of<SolverMethod>()));
   k.push_back(choice<SolverAcceleration>(
       "solver.acceleration",
-      "acceleration of the sweeps: none, anderson or tresca (same solutions)",
+      "acceleration of the sweeps: none, anderson, tresca or mprgp (same solutions)",
       [](Scenario& s) -> SolverAcceleration& { return s.solver.acceleration; },
       options_of<SolverAcceleration>()));
   k.push_back(integer<int>(

@@ -15,6 +15,7 @@ add_library(compacta_engine
   neighbour_search.cpp
   solver.cpp
   solver_anderson.cpp
+  solver_mprgp.cpp
   solver_sequential.cpp
   solver_strips.cpp
   solver_sweep.cpp

@@ -65,6 +65,10 @@ enum class SolverAcceleration : std::uint8_t {
   // fixed while the box-constrained (Tresca) problem is solved by Anderson-accelerated sweeps,
   // then updated; the step ends on plain sweeps under the live thresholds.
   tresca,
+  // The same fixed point with the frozen problem, a convex quadratic program with box
+  // constraints, solved by MPRGP (projected conjugate gradients, solver_mprgp.hpp); each frozen
+  // solve is followed by plain sweeps under the live thresholds, which the stopping rule tests.
+  mprgp,
 };
 
 struct SolverSettings {
@@ -77,7 +81,7 @@ struct SolverSettings {
   SolverMethod method = SolverMethod::sequential;
   SolverAcceleration acceleration = SolverAcceleration::none;
   int anderson_depth = 5;  // sweeps mixed by Anderson acceleration [1]
-  int tresca_sweeps = 50;  // tresca: cap on the sweeps of one frozen-threshold problem [1]
+  int tresca_sweeps = 50;  // tresca, mprgp: cap on the sweeps (products) of one frozen problem [1]
   // Compute the contact-law residual at the end of every solve (SolveStats::law_residual_*):
   // one extra pass over the rows.
   bool law_residual = true;

@@ -42,7 +42,7 @@ inline constexpr const char* kNeckFormationNames[] = {"on_contact", "within_rang
 inline constexpr const char* kSweepOrderNames[] = {"random_each_sweep", "random_each_step", "fixed",
                                                    "symmetric_y"};
 inline constexpr const char* kSolverMethodNames[] = {"sequential", "strips"};
-inline constexpr const char* kSolverAccelerationNames[] = {"none", "anderson", "tresca"};
+inline constexpr const char* kSolverAccelerationNames[] = {"none", "anderson", "tresca", "mprgp"};
 
 template <class E>
 struct EnumNames;
@@ -130,14 +130,15 @@ inline constexpr auto solver_fields = std::make_tuple(
         "solver.method"},
     SettingsField<SolverSettings, SolverAcceleration>{
         "acceleration", &SolverSettings::acceleration, "-",
-        "acceleration of the sweeps: none, anderson or tresca (the same solutions)", 0, 0,
+        "acceleration of the sweeps: none, anderson, tresca or mprgp (the same solutions)", 0, 0,
         "solver.acceleration"},
     SettingsField<SolverSettings, int>{"anderson_depth", &SolverSettings::anderson_depth, "1",
                                        "sweeps mixed by Anderson acceleration", 1, 64,
                                        "solver.anderson_depth"},
-    SettingsField<SolverSettings, int>{"tresca_sweeps", &SolverSettings::tresca_sweeps, "1",
-                                       "tresca: cap on the sweeps of one frozen-threshold problem",
-                                       1, 1e8, "solver.tresca_sweeps"},
+    SettingsField<SolverSettings, int>{
+        "tresca_sweeps", &SolverSettings::tresca_sweeps, "1",
+        "tresca, mprgp: cap on the sweeps (products) of one frozen-threshold problem", 1, 1e8,
+        "solver.tresca_sweeps"},
     SettingsField<SolverSettings, bool>{
         "law_residual", &SolverSettings::law_residual, "-",
         "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0,

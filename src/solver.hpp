@@ -29,8 +29,8 @@ struct SolveStats {
   // SolverSettings::law_residual is set (one extra pass over the rows), else 0.
   double law_residual_max = 0.0;
   double law_residual_mean = 0.0;
-  int accelerated = 0;  // Anderson steps accepted this step
-  int restarts = 0;     // Anderson restarts (an extrapolation rejected)
+  int accelerated = 0;  // Anderson steps accepted this step; mprgp: products with W
+  int restarts = 0;     // Anderson restarts (an extrapolation rejected); mprgp: frozen solves
 };
 
 // Everything a solver variant reads and writes, passed explicitly (no globals).

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "solver_anderson.hpp"
+#include "solver_mprgp.hpp"
 
 namespace compacta {
 
@@ -11,10 +12,66 @@ std::vector<FrozenBounds>& tresca_bounds() {
   thread_local std::vector<FrozenBounds> b;
   return b;
 }
+// The friction bounds of the live law at the current normal impulses, frozen.
+void freeze_bounds(std::span<const SolverRow> packed, std::vector<FrozenBounds>& bounds) {
+  bounds.resize(packed.size());
+  for (std::size_t k = 0; k < packed.size(); ++k) {
+    const double phat = std::max(0.0, packed[k].pn + packed[k].cohesion_impulse);
+    bounds[k] = {packed[k].mu * phat, rolling_bound(packed[k], phat)};
+  }
+}
+
+void finish(SolveStats& stats, Sweep& sweep, SolverContext& ctx) {
+  if (ctx.settings.law_residual) {
+    const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+    stats.law_residual_max = r.max;
+    stats.law_residual_mean = r.mean;
+  }
+}
+
+// SolverAcceleration::mprgp: plain sweeps under the live law, tested by the stopping rule; when
+// a sweep still changes the impulses by more than ε, the thresholds are frozen at its normal
+// impulses and the frozen problem is solved by MPRGP to a quarter of that tolerance. Every
+// product of MPRGP counts as a sweep against the cap. A sweep whose only fault is a change of
+// state is followed by another plain sweep: it settles the flags that MPRGP does not keep.
+SolveStats iterate_mprgp(Sweep& sweep, SolverContext& ctx) {
+  const SolverSettings& s = ctx.settings;
+  SolveStats stats;
+  stats.converged = false;
+  std::vector<FrozenBounds>& bounds = tresca_bounds();
+  thread_local Mprgp mprgp;
+  const double rows = static_cast<double>(sweep.rows().size());
+  double negligible = 0.0;
+  while (stats.sweeps < s.max_sweeps) {
+    const SweepSums sums = sweep.sweep(true, negligible);
+    ++stats.sweeps;
+    const double scale = sums.scale();
+    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
+    negligible = s.tolerance * scale / rows;
+    if (sweep_converged(sums, stats.sweeps, s, [&] {
+          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+        })) {
+      stats.converged = true;
+      break;
+    }
+    if (sums.change <= s.tolerance * scale || stats.sweeps >= s.max_sweeps) continue;
+    freeze_bounds(sweep.rows(), bounds);
+    const MprgpStats m =
+        mprgp.solve(sweep.rows(), bounds, ctx.velocity, ctx.mass, 0.25 * s.tolerance * scale,
+                    std::min(s.tresca_sweeps, s.max_sweeps - stats.sweeps));
+    stats.sweeps += m.products;
+    stats.accelerated += m.products;
+    ++stats.restarts;
+  }
+  finish(stats, sweep, ctx);
+  return stats;
+}
+
 }  // namespace
 
 SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
+  if (s.acceleration == SolverAcceleration::mprgp) return iterate_mprgp(sweep, ctx);
   SolveStats stats;
   stats.converged = false;
   const bool accelerate = s.acceleration != SolverAcceleration::none;
@@ -31,12 +88,7 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
     const bool sums_needed = accelerate || stats.sweeps + 2 >= s.min_sweeps;
     if (tresca && inner == 0) {
       // Freeze the thresholds at the current normal impulses.
-      const auto packed = sweep.rows();
-      bounds.resize(packed.size());
-      for (std::size_t k = 0; k < packed.size(); ++k) {
-        const double phat = std::max(0.0, packed[k].pn + packed[k].cohesion_impulse);
-        bounds[k] = {packed[k].mu * phat, rolling_bound(packed[k], phat)};
-      }
+      freeze_bounds(sweep.rows(), bounds);
       sweep.frozen = bounds;
     }
     const SweepSums sums = sweep.sweep(sums_needed, negligible);
@@ -71,11 +123,7 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
     }
   }
   if (accelerate) stats.restarts = anderson.restarts();
-  if (s.law_residual) {
-    const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-    stats.law_residual_max = r.max;
-    stats.law_residual_mean = r.mean;
-  }
+  finish(stats, sweep, ctx);
   return stats;
 }
 

@@ -164,11 +164,11 @@ struct TwistedPair {
 // F_c)) + 1, is T_r* = μ_r r (P + F_c) under the load law (growing with P without end) and
 // μ_r r min(P + F_c, F_c) = μ_r r F_c under the neck law, the same at every load. The spin after
 // one step is ω_b = (T − T_r*) Δt/I; at T = 0.99 T_r* the pair stays locked for 200 steps. The
-// same with the Anderson and Tresca accelerations, which project on the same bound.
+// same with the Anderson, Tresca and MPRGP accelerations, which project on the same bound.
 TEST(RollingLaw, NeckedPairRollingThresholdSaturatesAtTheNeckStrengthUnderIncreasingLoad) {
   const double fc = 1.0, mu_r = 0.3, dt = 1e-3;
-  for (const auto acc :
-       {SolverAcceleration::none, SolverAcceleration::anderson, SolverAcceleration::tresca}) {
+  for (const auto acc : {SolverAcceleration::none, SolverAcceleration::anderson,
+                         SolverAcceleration::tresca, SolverAcceleration::mprgp}) {
     for (const RollingLaw law : {RollingLaw::load, RollingLaw::neck}) {
       const Material mat{
           .friction = 1.0, .rolling_friction = mu_r, .cohesion_force = fc, .rolling_law = law};

@@ -152,13 +152,14 @@ TEST(SettingsFields, EnumNamesAreTheScenarioKeysChoices) {
   // The scenario's choices of an engine enum are its names, in the order of its values.
   for (const ScenarioKey& k : scenario_keys()) {
     if (k.path == "solver.acceleration") {
-      EXPECT_EQ(k.type, "one of none|anderson|tresca");
+      EXPECT_EQ(k.type, "one of none|anderson|tresca|mprgp");
     }
     if (k.path == "solver.order") {
       EXPECT_EQ(k.type, "one of random_each_sweep|random_each_step|fixed|symmetric_y");
     }
   }
   EXPECT_STREQ(enum_name(SolverAcceleration::tresca), "tresca");
+  EXPECT_STREQ(enum_name(SolverAcceleration::mprgp), "mprgp");
   EXPECT_STREQ(enum_name(NeckFormation::within_range), "within_range");
   EXPECT_STREQ(enum_name(RollingLaw::neck), "neck");
 }

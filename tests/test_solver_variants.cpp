@@ -32,7 +32,8 @@ std::vector<Variant> all_variants() {
   const std::pair<SolverAcceleration, const char*> accelerations[] = {
       {SolverAcceleration::none, "none"},
       {SolverAcceleration::anderson, "anderson"},
-      {SolverAcceleration::tresca, "tresca"}};
+      {SolverAcceleration::tresca, "tresca"},
+      {SolverAcceleration::mprgp, "mprgp"}};
   for (const auto& [method, mname] : {std::pair{SolverMethod::sequential, "sequential"},
                                       std::pair{SolverMethod::strips, "strips"}}) {
     for (const auto& [order, oname] : orders) {
@@ -136,6 +137,50 @@ TEST(SolverVariants, EveryVariantHoldsAHangingChainWithTheTensionOfTheWeightBelo
   }
 }
 
+// Conjugate gradients where Gauss–Seidel crawls: a frictionless column of n disks on the floor,
+// solved in one step from zero impulses (no warm start) to ε = 10⁻¹⁰. Its Delassus matrix is the
+// 1D Laplacian (condition number ~ n²): the sweeps need of the order of n² iterations, while
+// MPRGP on the n free normal rows (the frictionless tangential rows are fixed at zero) ends in
+// at most n conjugate-gradient products in exact arithmetic. Both give the exact impulses
+// (n − k) m g Δt.
+TEST(SolverVariants, MprgpSolvesAFrictionlessColumnInAboutOneProductPerContact) {
+  const int n = 20;
+  const double dt = 1e-2;
+  int sweeps[2] = {0, 0};
+  for (const SolverAcceleration acc : {SolverAcceleration::none, SolverAcceleration::mprgp}) {
+    SCOPED_TRACE(static_cast<int>(acc));
+    WorldSettings ws;
+    ws.time_step = dt;
+    ws.gravity = {0.0, -kG};
+    ws.solver.warm_start = false;
+    ws.solver.tolerance = 1e-10;
+    ws.solver.max_sweeps = 100000;
+    ws.solver.tresca_sweeps = 1000;
+    ws.solver.order = SweepOrder::fixed;
+    ws.solver.acceleration = acc;
+    World w(ws);
+    const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
+    std::vector<BodyId> disks;
+    for (int k = 0; k < n; ++k) {
+      disks.push_back(
+          w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
+    }
+    const StepStats st = w.step();
+    ASSERT_TRUE(st.converged);
+    sweeps[acc == SolverAcceleration::mprgp ? 1 : 0] = st.sweeps;
+    const double weight = w.mass(disks[0]) * kG;
+    for (int k = 0; k < n; ++k) {
+      const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
+      EXPECT_NEAR(normal_force(w, below, disks[static_cast<std::size_t>(k)]), (n - k) * weight,
+                  1e-7 * n * weight)
+          << "contact " << k;
+    }
+  }
+  // one sweep, at most n products (plus round-off slack), and the closing sweeps
+  EXPECT_LE(sweeps[1], 1 + n + 5 + 3);
+  EXPECT_GT(sweeps[0], 10 * sweeps[1]);
+}
+
 // The contact-law residual bounds the force error. A frictionless column of n disks resting on
 // the floor, solved in one step from zero impulses (no warm start) with a fixed number of sweeps:
 // the exact impulses are P_k = (n − k) m g Δt. Every contact stays compressive, so the iterate's
@@ -220,7 +265,8 @@ TEST(ContactLawResidual, BoundsTheForceErrorOfAColumnAtEverySweepCount) {
 
 // Same seed, same bits, for any thread count, with the accelerators too.
 TEST(SolverVariants, AcceleratedStripsGiveTheSameBitsForAnyThreadCount) {
-  for (const SolverAcceleration acc : {SolverAcceleration::anderson, SolverAcceleration::tresca}) {
+  for (const SolverAcceleration acc :
+       {SolverAcceleration::anderson, SolverAcceleration::tresca, SolverAcceleration::mprgp}) {
     std::vector<std::vector<double>> ys;
     for (const int threads : {1, 2, 3}) {
       WorldSettings ws;

@@ -1,6 +1,6 @@
 // compacta: the command line. `compacta run SCENARIO.toml --out DIR`, `compacta run --resume DIR`,
-// `compacta check SCENARIO.toml`, `compacta settings`. The scenario keys listed by --help come
-// from the same list the parser uses (run/scenario_keys.cpp); the engine settings listed by
+// `compacta check SCENARIO.toml`, `compacta settings [--json]`. The scenario keys listed by --help
+// come from the same list the parser uses (run/scenario_keys.cpp); the engine settings listed by
 // `compacta settings` from src/settings_fields.hpp.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
   check->add_option("scenario", check_path, "scenario file (TOML)")->required();
   auto* settings = app.add_subcommand(
       "settings", "list every engine setting: type, unit, default, range, scenario key");
+  bool settings_as_json = false;
+  settings->add_flag("--json", settings_as_json,
+                     "print the scenario keys' defaults and the constants of the runs as JSON "
+                     "(analysis/compacta_analysis/compacta_defaults.json)");
   app.footer(keys);
 
   try {
@@ -89,7 +93,7 @@ int main(int argc, char** argv) {
       return run_study(study->remaining());
     }
     if (settings->parsed()) {
-      std::printf("%s", describe_engine_settings().c_str());
+      std::printf("%s", (settings_as_json ? settings_json() : describe_engine_settings()).c_str());
       return 0;
     }
     if (check->parsed()) {

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <deque>
 #include <iterator>
@@ -18,12 +19,14 @@
 #include <type_traits>
 #include <vector>
 
+#include "constants.hpp"
 #include "measure.hpp"
 #include "packing_setup.hpp"
 #include "runner.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
 #include "settings_fields.hpp"
+#include "settings_listing.hpp"
 #include "setup_check.hpp"
 #include "version.hpp"
 #include "world.hpp"
@@ -90,6 +93,10 @@ void bind_fields(py::class_<S>& cls, const Tuple& fields, const std::string& key
               std::string doc = std::string(f.help) + " [" + f.unit + "], default " + def +
                                 range_text(f.lo, f.hi) + ".";
               using T = std::remove_cvref_t<decltype(defaults.*(f.member))>;
+              if (f.scenario) {
+                doc += " A scenario's default is " + std::string(py::repr(py::cast(*f.scenario))) +
+                       " (" + f.why + ").";
+              }
               if (*f.key && std::is_class_v<T> && !std::is_same_v<T, Vec2>) {
                 doc += std::string(" Scenario keys: ") + f.key + ".*.";
               } else if (*f.key) {
@@ -143,6 +150,8 @@ void append_rows(py::list& rows, const char* owner, const Tuple& fields) {
               d["help"] = f.help;
               d["key"] = f.key;
               d["note"] = f.note;
+              d["scenario_default"] = py::cast(scenario_default(f));
+              d["scenario_why"] = f.why;
               rows.append(d);
             }(),
             ...);
@@ -345,7 +354,20 @@ PYBIND11_MODULE(_core, m) {
   using namespace compacta;
   m.doc() = "compacta: Contact Dynamics of cohesive powder compaction (the engine and the runs)";
   m.attr("__version__") = version();
+  // The constants of run/constants.hpp, by upper-case name, in compacta.constants (and the
+  // ballistic solid fraction also as compacta.BALLISTIC_SOLID_FRACTION, its first name).
+  py::module_ constants = m.def_submodule(
+      "constants", "the constants of the runs (run/constants.hpp), defined once in C++");
+  for (const NamedConstant& c : kConstants) {
+    std::string name = c.name;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::toupper(ch)); });
+    constants.attr(name.c_str()) = c.value;
+  }
   m.attr("BALLISTIC_SOLID_FRACTION") = kBallisticSolidFraction;
+  m.def("settings_json", &settings_json,
+        "the text of `compacta settings --json`: the scenario keys' defaults and the constants "
+        "(analysis/compacta_analysis/compacta_defaults.json)");
 
   py::register_exception<ScenarioError>(m, "ScenarioError", PyExc_ValueError);
 
@@ -695,7 +717,8 @@ PYBIND11_MODULE(_core, m) {
         append_rows<WorldSettings>(rows, "WorldSettings", world_fields);
         return rows;
       },
-      "every engine setting: struct, name, type, unit, default, range, help, scenario key");
+      "every engine setting: struct, name, type, unit, default (the engine's), range, help, "
+      "scenario key, scenario_default (a scenario's) and scenario_why (why it differs)");
 
   py::class_<RunStep>(m, "RunStep", "what a run's callback sees after each step")
       .def_readonly("step", &RunStep::step)

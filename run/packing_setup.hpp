@@ -2,19 +2,13 @@
 // compaction box around it (floor, piston on the highest particle, necks where disks touch).
 #pragma once
 
+#include "constants.hpp"  // kBallisticSolidFraction: L_x from box.aspect_ratio
 #include "packings.hpp"
 #include "scenario.hpp"
 #include "scenes.hpp"
 #include "world.hpp"
 
 namespace compacta {
-
-// Solid fraction of ballistic deposits used to turn an aspect ratio into L_x (box.aspect_ratio):
-// the whole-deposit value measured for N ≈ 10³ (docs/packings.md). Python reads it as
-// compacta.BALLISTIC_SOLID_FRACTION. The studies' NU_BALLISTIC = 0.32
-// (analysis/compacta_analysis/studies/common.py, deposit heights for their time limits) is still
-// its own number: taking this one changes every study's max_time by √(0.32/0.33).
-inline constexpr double kBallisticSolidFraction = 0.33;
 
 // The engine settings of the scenario for a box of width period_x.
 WorldSettings world_settings(const Scenario& s, double period_x);

@@ -1,6 +1,9 @@
 // A compaction scenario: everything one run needs, as plain structs with units and defaults.
 // A scenario file (TOML) is these structs serialised; the key list in scenario_keys.cpp drives
 // the parser, the validation, `compacta --help` and the resolved scenario.toml of every run.
+// The defaults of the engine's settings (the Material, SolverSettings and WorldSettings fields
+// below) are not written here: they are the scenario defaults of src/settings_fields.hpp, the
+// one table that says where and why a scenario's default is not the engine's.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +12,7 @@
 #include <vector>
 
 #include "settings.hpp"
+#include "settings_fields.hpp"
 
 namespace compacta {
 
@@ -40,7 +44,8 @@ struct PackingSpec {
 };
 
 struct BoxSpec {
-  double period_x = 40.0;  // L_x [length]; ignored when aspect_ratio > 0
+  // L_x [length]; ignored when aspect_ratio > 0
+  double period_x = scenario_default_of(world_fields, &WorldSettings::period_x);
   // L_y/L_x of the initial deposit; > 0 chooses L_x for the given N from the measured solid
   // fraction of ballistic deposits (0 = use period_x) [1]
   double aspect_ratio = 0.0;
@@ -91,28 +96,26 @@ struct AnalysisSpec {
 struct Scenario {
   std::uint64_t seed = 1;  // seed of the packing and of the solver's sweep order
   PackingSpec packing{};
-  // Rolling resistance: the neck's bending strength (M8b) with μ_r = 1, chosen by the rolling
-  // study (issue 10, docs/studies.md "The rolling law and μ_r"); walls keep Material's default
-  // (load, μ_r = 0).
-  Material particles{.friction = 0.3,
-                     .rolling_friction = 1.0,
-                     .cohesion_force = 1.0,
-                     .rolling_law = RollingLaw::neck};
-  Material floor{};  // bottom wall: frictionless, non-cohesive
+  // μ = 0.3, F_c = 1, rolling resistance the neck's bending strength (M8b) with μ_r = 1, chosen
+  // by the rolling study (issue 10, docs/studies.md "The rolling law and μ_r"): the scenario
+  // defaults of settings_fields.hpp. Walls keep Material's own default (frictionless,
+  // non-cohesive, law load, μ_r = 0).
+  Material particles = with_scenario_defaults<Material>(material_fields);
+  Material floor{};  // bottom wall
   Material piston_material{};
   BoxSpec box{};
   PistonSpec piston{};
   ProtocolSpec protocol{};
-  // Δt [time] and the solver: ε = 10⁻³ and Δt = 10⁻² give the ensemble-mean ν of ε = 10⁻⁵,
-  // Δt = 5·10⁻³ within its standard error (docs/performance.md, "Converged defaults").
-  double time_step = 1e-2;
-  // The solver; solver.seed 0 takes the scenario's seed.
-  SolverSettings solver{.tolerance = 1e-3, .max_sweeps = 1000, .seed = 0};
+  // Δt [time] and the solver (settings_fields.hpp): ε = 10⁻³ and Δt = 10⁻² give the
+  // ensemble-mean ν of ε = 10⁻⁵, Δt = 5·10⁻³ within its standard error (docs/performance.md,
+  // "Converged defaults"); solver.seed 0 takes the scenario's seed.
+  double time_step = scenario_default_of(world_fields, &WorldSettings::time_step);
+  SolverSettings solver = with_scenario_defaults<SolverSettings>(solver_fields);
   // Lower bound of the per-pair alert distance in particle radii (WorldSettings::alert_distance
-  // = solver_alert_distance × r) [r]
-  double solver_alert_distance = 0.1;
-  double gravity = 0.0;                                      // g along −y [length/time²]
-  NeckFormation neck_formation = NeckFormation::on_contact;  // WorldSettings::neck_formation
+  // = solver_alert_distance × r) [r]; the engine's default length for r = 1.
+  double solver_alert_distance = scenario_default_of(world_fields, &WorldSettings::alert_distance);
+  double gravity = 0.0;  // g along −y [length/time²]; the engine's (0, 0)
+  NeckFormation neck_formation = scenario_default_of(world_fields, &WorldSettings::neck_formation);
   OutputSpec output{};
   AnalysisSpec analysis{};
   std::string source_dir;                // directory of the scenario file (not a key)

@@ -1,10 +1,12 @@
 #include "settings_listing.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <tuple>
 #include <type_traits>
 
+#include "constants.hpp"
 #include "scenario.hpp"
 #include "scenario_keys.hpp"
 #include "settings_fields.hpp"
@@ -53,7 +55,7 @@ const char* type_of() {
   }
 }
 
-std::string scenario_default(const std::string& key) {
+std::string key_default(const std::string& key) {
   static const Scenario defaults;
   for (const ScenarioKey& k : scenario_keys()) {
     if (k.path == key) return key + " = " + k.write(defaults);
@@ -79,22 +81,51 @@ void describe(std::string& out, const char* owner, const Tuple& fields, bool mat
               if (!*f.key) {
                 out += std::string(f.note) + "\n";
               } else if (material) {
-                out += scenario_default(std::string("particles.") + f.key) + ", " +
-                       scenario_default(std::string("floor.") + f.key) + ", " +
-                       scenario_default(std::string("piston_wall.") + f.key) + "\n";
+                out += key_default(std::string("particles.") + f.key) + ", " +
+                       key_default(std::string("floor.") + f.key) + ", " +
+                       key_default(std::string("piston_wall.") + f.key) + "\n";
               } else if constexpr (std::is_class_v<T> && !std::is_same_v<T, Vec2>) {
                 out += std::string("the keys ") + f.key + ".*\n";
               } else {
-                out += scenario_default(f.key) + (*f.note ? std::string(" (") + f.note + ")" : "") +
-                       "\n";
+                out +=
+                    key_default(f.key) + (*f.note ? std::string(" (") + f.note + ")" : "") + "\n";
               }
+              if (f.scenario) out += "      not the engine's default: " + std::string(f.why) + "\n";
             }(),
             ...);
       },
       fields);
 }
 
+// A number as JSON, the shortest text that reads back to the same double.
+std::string json_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 }  // namespace
+
+std::string settings_json() {
+  std::string out =
+      "{\n  \"about\": \"compacta settings --json: the defaults of the scenario keys and the "
+      "constants of the runs (docs/settings.md)\",\n  \"constants\": {";
+  const char* sep = "\n";
+  for (const NamedConstant& c : kConstants) {
+    out += sep + std::string("    \"") + c.name + "\": " + json_number(c.value);
+    sep = ",\n";
+  }
+  out += "\n  },\n  \"scenario\": {";
+  // A key's TOML value is JSON too: numbers, true/false, strings with \" and \\ escaped.
+  const Scenario defaults;
+  sep = "\n";
+  for (const ScenarioKey& k : scenario_keys()) {
+    out += sep + std::string("    \"") + k.path + "\": " + k.write(defaults);
+    sep = ",\n";
+  }
+  return out + "\n  }\n}\n";
+}
 
 std::string describe_engine_settings() {
   std::string out =

@@ -1,10 +1,16 @@
 // The engine's settings are listed once (src/settings_fields.hpp): every field of Material,
 // SolverSettings and WorldSettings is in the list, every scenario key the list names exists, a
-// field without a key says why, and every key that sets its field as it is reaches the engine
-// (World settings of the scenario). A field added to a struct without a list entry, or a key
-// renamed, fails here.
+// field without a key says why, every key that sets its field as it is reaches the engine
+// (World settings of the scenario), every key's default is the list's scenario default (the
+// engine's unless the list says otherwise and why), and the analysis package's copy of the
+// defaults is `compacta settings --json`. A field added to a struct without a list entry, a key
+// renamed, or a default written into run/scenario.hpp that the list does not hold, fails here.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
+#include <concepts>
 #include <cstddef>
 #include <fstream>
 #include <iterator>
@@ -13,6 +19,7 @@
 #include <tuple>
 #include <type_traits>
 
+#include "constants.hpp"
 #include "packing_setup.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
@@ -146,6 +153,108 @@ TEST(SettingsFields, EveryKeyThatSetsAFieldAsItIsReachesTheEngine) {
       [](const WorldSettings& ws) -> const SolverSettings& { return ws.solver; });
   expect_keys_reach_the_engine<WorldSettings>(
       world_fields, "", [](const WorldSettings& ws) -> const WorldSettings& { return ws; });
+}
+
+const ScenarioKey* find_key(const std::string& path) {
+  for (const ScenarioKey& k : scenario_keys()) {
+    if (k.path == path) return &k;
+  }
+  return nullptr;
+}
+
+// The key's default as its TOML text reads (what --help, the resolved scenario.toml and
+// `compacta settings --json` show) equals `expected`.
+template <class T>
+void expect_key_default(const Scenario& s, const std::string& path, const T& expected) {
+  SCOPED_TRACE(path);
+  const ScenarioKey* k = find_key(path);
+  ASSERT_NE(k, nullptr);
+  const std::string text = k->write(s);
+  const toml::table t = toml::parse("v = " + text);
+  if constexpr (std::is_same_v<T, bool>) {
+    EXPECT_EQ(t["v"].value_exact<bool>(), std::optional<bool>(expected)) << text;
+  } else if constexpr (std::is_enum_v<T>) {
+    EXPECT_EQ(t["v"].value_exact<std::string>(), std::optional<std::string>(enum_name(expected)))
+        << text;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    EXPECT_EQ(t["v"].value<double>(), std::optional<double>(expected)) << text;
+  } else {
+    EXPECT_EQ(t["v"].value<std::int64_t>(), std::optional<std::int64_t>(expected)) << text;
+  }
+}
+
+// For every number, boolean or choice with a scenario key: the key's default is the list's
+// scenario default (particles.*), or the engine's (floor.*, piston_wall.*: walls keep the
+// engine's Material). A default listed for the scenario differs from the engine's and says why.
+template <class Tuple>
+void expect_defaults(const Scenario& s, const Tuple& fields, bool material) {
+  std::apply(
+      [&](const auto&... f) {
+        (
+            [&] {
+              SCOPED_TRACE(f.name);
+              using T = std::remove_cvref_t<decltype(engine_default(f))>;
+              if (f.scenario) {
+                if constexpr (std::equality_comparable<T>) {
+                  EXPECT_FALSE(*f.scenario == engine_default(f))
+                      << "a scenario default equal to the engine's is a restatement";
+                }
+                EXPECT_STRNE(f.why, "") << "a scenario default other than the engine's says why";
+              } else {
+                EXPECT_STREQ(f.why, "");
+              }
+              if constexpr (std::is_arithmetic_v<T> || std::is_enum_v<T>) {
+                if (!*f.key) return;
+                if (material) {
+                  expect_key_default(s, std::string("particles.") + f.key, scenario_default(f));
+                  expect_key_default(s, std::string("floor.") + f.key, engine_default(f));
+                  expect_key_default(s, std::string("piston_wall.") + f.key, engine_default(f));
+                } else {
+                  expect_key_default(s, f.key, scenario_default(f));
+                }
+              }
+            }(),
+            ...);
+      },
+      fields);
+}
+
+TEST(SettingsFields, EveryKeysDefaultIsTheListsScenarioDefault) {
+  expect_defaults(Scenario{}, material_fields, true);
+  expect_defaults(Scenario{}, solver_fields, false);
+  expect_defaults(Scenario{}, world_fields, false);
+  // The Scenario's structs are the list's (run/scenario.hpp takes them from it).
+  const Scenario s;
+  EXPECT_EQ(s.solver.tolerance, *std::get<0>(solver_fields).scenario);
+  EXPECT_EQ(s.particles.friction, *std::get<0>(material_fields).scenario);
+  EXPECT_EQ(s.floor.friction, Material{}.friction);
+}
+
+// The check above fails for a scenario default that is not the list's (here: particles.friction
+// and solver.max_sweeps as a second definition in run/scenario.hpp would set them).
+TEST(SettingsFields, ADefaultThatDisagreesWithTheListFails) {
+  Scenario s;
+  s.particles.friction = 0.5;
+  EXPECT_NONFATAL_FAILURE(expect_defaults(s, material_fields, true), "0.5");
+  s = Scenario{};
+  s.solver.max_sweeps = 2000;
+  EXPECT_NONFATAL_FAILURE(expect_defaults(s, solver_fields, false), "2000");
+}
+
+// analysis/compacta_analysis/compacta_defaults.json is `compacta settings --json` (regenerate:
+// build/release/apps/compacta settings --json > analysis/compacta_analysis/compacta_defaults.json).
+TEST(SettingsFields, AnalysisDefaultsAreTheSettingsJson) {
+  const std::string json = settings_json();
+  const nlohmann::json j = nlohmann::json::parse(json);
+  EXPECT_EQ(j["constants"]["ballistic_solid_fraction"].get<double>(), kBallisticSolidFraction);
+  EXPECT_EQ(j["scenario"]["particles.friction"].get<double>(), Scenario{}.particles.friction);
+  EXPECT_EQ(j["scenario"]["solver.order"].get<std::string>(), "random_each_sweep");
+  EXPECT_EQ(j["scenario"].size(), scenario_keys().size());
+  std::ifstream in(std::string(COMPACTA_SOURCE_DIR) +
+                   "/analysis/compacta_analysis/compacta_defaults.json");
+  ASSERT_TRUE(in) << "analysis/compacta_analysis/compacta_defaults.json";
+  const std::string file{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_EQ(file, json);
 }
 
 TEST(SettingsFields, EnumNamesAreTheScenarioKeysChoices) {

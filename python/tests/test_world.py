@@ -183,6 +183,47 @@ class Documentation(unittest.TestCase):
             value = getattr(classes[row["struct"]](), row["name"])
             self.assertEqual(repr(value), repr(row["default"]))
 
+    def test_scenario_defaults_are_the_lists_and_say_why_they_are_not_the_engines(self):
+        classes = {
+            "Material": compacta.Material,
+            "SolverSettings": compacta.SolverSettings,
+            "WorldSettings": compacta.WorldSettings,
+        }
+        s = compacta.Scenario()
+        differ = set()
+        for row in compacta.engine_settings():
+            prop = getattr(classes[row["struct"]], row["name"])
+            if row["scenario_why"]:
+                differ.add(row["name"])
+                self.assertNotEqual(repr(row["scenario_default"]), repr(row["default"]))
+                self.assertIn(repr(row["scenario_default"]), prop.__doc__)
+                self.assertIn(row["scenario_why"], prop.__doc__)
+            else:
+                self.assertEqual(repr(row["scenario_default"]), repr(row["default"]))
+            value = row["scenario_default"]
+            if not row["key"] or not isinstance(value, (bool, int, float)) and not hasattr(value, "name"):
+                continue
+            plain = value.name if hasattr(value, "name") else value
+            if row["struct"] == "Material":
+                # particles.* take the scenario's default, the walls the engine's.
+                self.assertEqual(s["particles." + row["key"]], plain, row["name"])
+                engine = row["default"].name if hasattr(row["default"], "name") else row["default"]
+                self.assertEqual(s["floor." + row["key"]], engine, row["name"])
+            else:
+                self.assertEqual(s[row["key"]], plain, row["name"])
+        self.assertTrue({"friction", "tolerance", "time_step", "max_sweeps"} <= differ)
+
+    def test_constants_are_the_runs_and_the_settings_json(self):
+        import json
+
+        self.assertEqual(compacta.constants.BALLISTIC_SOLID_FRACTION, 0.33)
+        self.assertEqual(compacta.BALLISTIC_SOLID_FRACTION, compacta.constants.BALLISTIC_SOLID_FRACTION)
+        data = json.loads(compacta.settings_json())
+        self.assertEqual(data["constants"]["ballistic_solid_fraction"],
+                         compacta.constants.BALLISTIC_SOLID_FRACTION)
+        s = compacta.Scenario()
+        self.assertEqual(data["scenario"], {k: s[k] for k in s.keys()})
+
     def test_help_of_world_names_its_methods_and_units(self):
         text = compacta.World.__doc__ + "".join(
             getattr(compacta.World, n).__doc__ or "" for n in dir(compacta.World) if not n.startswith("_")

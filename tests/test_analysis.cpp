@@ -3,7 +3,8 @@
 // exponents and crossovers from noisy synthetic data, the front-theory helpers (paper Eqs. 8,
 // 11, 13-17, 20, 24) reproduce hand values, fronts are found in synthetic profiles, the
 // 45°-rotated fractal packing is a valid lattice packing, the study runner skips finished runs
-// and resumes interrupted ones, and shock and quasi-static studies recover the laws of a fake
+// and resumes interrupted ones, the package's defaults and constants are compacta's
+// (`compacta settings --json`), and shock and quasi-static studies recover the laws of a fake
 // compacta end to end. No simulation is run here.
 #include <gtest/gtest.h>
 
@@ -65,6 +66,10 @@ TEST_F(AnalysisPackage, RunnerSkipsFinishedAndResumesInterruptedRuns) {
 
 TEST_F(AnalysisPackage, RollingStudyFeaturesRecoverPlateauCrossoverExponentAndFloor) {
   EXPECT_EQ(run_python_unit_tests("test_rolling.py"), 0);
+}
+
+TEST_F(AnalysisPackage, DefaultsAndConstantsAreCompactasOwn) {
+  EXPECT_EQ(run_python_unit_tests("test_defaults.py"), 0);
 }
 
 TEST_F(AnalysisPackage, ShockStudyRecoversTheLawOfAFakeCompacta) {

@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import runs, scenario_toml
+from . import defaults, runs, scenario_toml
 
 
 MIN_SPAN = 4.0  # a group of runs fits the exponent if its N spans this factor
@@ -57,12 +57,13 @@ class Sample:
 
 
 def classify(scenario: dict) -> tuple[str, float]:
-    protocol = scenario.get("protocol", {})
-    kind = protocol.get("kind", "shock")
-    sigma = float(protocol.get("stress", 1.0))
+    """(kind, σ̃) of a scenario dictionary; keys it leaves out take compacta's defaults."""
+    kind = defaults.get(scenario, "protocol.kind")
+    sigma = float(defaults.get(scenario, "protocol.stress"))
     if kind == "vmin":
         return "vmin", sigma
-    if kind == "shock" and float(scenario.get("particles", {}).get("cohesion_force", 1.0)) < 1.0:
+    # The σ̃ → ∞ run: a shock with the cohesion below the force unit F_c = 1.
+    if kind == "shock" and float(defaults.get(scenario, "particles.cohesion_force")) < 1.0:
         return "limit", sigma
     return kind, sigma
 

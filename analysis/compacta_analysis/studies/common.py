@@ -41,25 +41,39 @@ from typing import Any
 
 import numpy as np
 
-from .. import data, runs, scenario_toml
+from .. import data, defaults, runs, scenario_toml
 
-DT0 = 1e-2  # shock Δt at σ̃ = 1 [time]
+# compacta's scenario defaults are the studies' physics and numerics (they were set from these
+# studies: the rolling study chose μ_r and the law, the convergence study ε and Δt); they are
+# read from compacta's one definition (defaults.py), not restated, and written into every
+# study scenario so that a run's file says what it ran.
+DT0 = defaults.scenario("solver.time_step")  # shock Δt at σ̃ = 1 [time] (10⁻²)
 DT_LOW_CAP = 2.0  # below σ̃ = 1/DT_LOW_CAP², Δt stays at DT_LOW_CAP · DT0 (module text)
-TOLERANCE = 1e-3  # solver ε of the shocks, V_min and σ̃ → ∞ runs
+TOLERANCE = defaults.scenario("solver.tolerance")  # ε of the shocks, V_min and σ̃ → ∞ runs (10⁻³)
+MAX_SWEEPS = defaults.scenario("solver.max_sweeps")  # 1000
 SLOW_DT = 5e-3  # Δt of the strain-controlled and quasi-static studies [time]
 SLOW_TOLERANCE = 1e-4  # ε of the strain-controlled and quasi-static studies
-MU, MU_R, D_C = 0.3, 1.0, 1e-3  # μ_r and the law: the rolling study (docs/studies.md)
-ROLLING_LAW = "neck"  # particles.rolling_law of the shocks (docs/physics.md M8b; docs/studies.md, "The rolling law and μ_r")
-NU_BALLISTIC = 0.32  # typical solid fraction of a ballistic deposit, for size estimates
+# μ = 0.3, μ_r = 1, d_c = 10⁻³; μ_r and the law: the rolling study (docs/studies.md)
+MU = defaults.scenario("particles.friction")
+MU_R = defaults.scenario("particles.rolling_friction")
+D_C = defaults.scenario("particles.cohesion_range")
+F_C = defaults.scenario("particles.cohesion_force")  # 1: the force unit
+# particles.rolling_law of the shocks, "neck" (docs/physics.md M8b; docs/studies.md, "The
+# rolling law and μ_r")
+ROLLING_LAW = defaults.scenario("particles.rolling_law")
+# Solid fraction of a ballistic deposit for the deposit heights behind the time limits: the
+# value compacta turns box.aspect_ratio into L_x with (0.33; the studies had 0.32 of their own
+# before 2026-12-17, docs/studies.md).
+NU_BALLISTIC = defaults.BALLISTIC_SOLID_FRACTION
 
 PHYSICS = {
     "particles": {
         "friction": MU,
         "rolling_friction": MU_R,
-        "cohesion_force": 1.0,
+        "cohesion_force": F_C,
         "cohesion_range": D_C,
     },
-    "solver": {"tolerance": TOLERANCE, "max_sweeps": 1000},
+    "solver": {"tolerance": TOLERANCE, "max_sweeps": MAX_SWEEPS},
     "output": {"png": False, "progress": False, "vtk_interval": 0.0},
 }
 

@@ -7,6 +7,8 @@ See docs/studies.md.
 
 Modules, one concept each:
   scenario_toml  the scenario dictionaries and their TOML text
+  defaults       compacta's scenario defaults and constants (compacta_defaults.json, the
+                 output of `compacta settings --json`)
   runs           planning, skipping, resuming and running compacta in parallel
   data           readers of summary.json, series.csv, profiles.csv, levels.csv
   fits           power laws in log-log, fit-range variations, the crossover stress

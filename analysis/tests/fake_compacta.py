@@ -19,6 +19,10 @@ import sys
 import tomllib
 from pathlib import Path
 
+# Keys a scenario leaves out take compacta's defaults, as they do in compacta.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from compacta_analysis import defaults  # noqa: E402
+
 NU_MAX, NU0, A, BETA, ALPHA = 0.84, 0.32, 0.05, 0.75, 0.5
 
 
@@ -31,15 +35,15 @@ def log(line: str) -> None:
 
 def finish(run_dir: Path, scenario: dict) -> None:
     protocol = scenario.get("protocol", {})
-    kind = protocol.get("kind", "shock")
-    sigma = float(protocol.get("stress", 1.0))
+    kind = defaults.get(scenario, "protocol.kind")
+    sigma = float(defaults.get(scenario, "protocol.stress"))
     E0 = NU_MAX / NU0 - 1
     nu = NU_MAX if kind == "vmin" else NU_MAX / (1 + min(E0, A * sigma**-BETA))
     summary = {
         "status": "finished",
         "at_rest": True,
         "protocol": kind,
-        "particles": scenario.get("packing", {}).get("count", 400),
+        "particles": defaults.get(scenario, "packing.count"),
         "period_x": 20.0,
         "time": 1.0,
         "steps": 200,
@@ -56,8 +60,10 @@ def finish(run_dir: Path, scenario: dict) -> None:
 
 
 def write_levels(run_dir: Path, protocol: dict, summary: dict) -> None:
-    n = int(protocol.get("levels", 10))
-    s0, s1 = float(protocol.get("stress_start", 0.01)), float(protocol.get("stress_end", 10.0))
+    sc = {"protocol": protocol}
+    n = int(defaults.get(sc, "protocol.levels"))
+    s0 = float(defaults.get(sc, "protocol.stress_start"))
+    s1 = float(defaults.get(sc, "protocol.stress_end"))
     E0 = NU_MAX / NU0 - 1
     area = summary["particles"] * 3.141592653589793
     rows, series = [], ["time,dissipated_energy", "0,0"]

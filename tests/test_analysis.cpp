@@ -71,6 +71,12 @@ TEST_F(AnalysisPackage, ShockStudyRecoversTheLawOfAFakeCompacta) {
   EXPECT_EQ(run_python_unit_tests("test_pipeline.py"), 0);
 }
 
+// The crossover study (issue 15) on synthetic curves that share one scaling function: the
+// collapse measures see the collapse and recover the master curve; wrong scales do not collapse.
+TEST_F(AnalysisPackage, CrossoverStudyCollapsesCurvesOfOneScalingFunction) {
+  EXPECT_EQ(run_python_unit_tests("test_crossover.py"), 0);
+}
+
 // `compacta study NAME --out DIR ...` hands its words to the analysis package unchanged and in
 // order (an earlier command line put the name behind the flags). --analyse-only on an empty
 // folder runs nothing and writes the (empty) report; an unknown name is refused by name.

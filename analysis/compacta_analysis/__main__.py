@@ -27,7 +27,8 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="shock: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 per "
         "decade (make demo; ~10 minutes on 2 cores); quasistatic: N = 242, 2 seeds, 17 levels "
-        "10⁻⁴…10^1.5 (~3 CPU-minutes); strain: N = 242, 3 seeds, v = 0.1",
+        "10⁻⁴…10^1.5 (~3 CPU-minutes); strain: N = 242, 3 seeds, v = 0.1; piston: N = 242, "
+        "3 seeds, 7 piston masses; crossover: on the shock study's --demo data",
     )
     st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"
@@ -62,6 +63,9 @@ def main(argv: list[str] | None = None) -> int:
         "--quasistatic", type=Path, default=None, help="folder of a quasistatic study to use"
     )
     st.add_argument(
+        "--rolling", type=Path, default=None, help="folder of a rolling study to use (crossover)"
+    )
+    st.add_argument(
         "--analyse-only",
         action="store_true",
         help="do not run anything: analyse the runs that are there",
@@ -92,9 +96,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:12s} {doc[0] if doc else ''}")
         return 0
 
-    if args.demo and (args.name not in ("shock", "quasistatic", "strain") or args.quick):
-        print("error: --demo is a size of the shock, quasistatic and strain studies (without --quick)",
-              file=sys.stderr)
+    demo_studies = ("shock", "quasistatic", "strain", "piston", "crossover")
+    if args.demo and (args.name not in demo_studies or args.quick):
+        print("error: --demo is a size of the " + ", ".join(demo_studies)
+              + " studies (without --quick)", file=sys.stderr)
         return 2
     try:
         exe = None if args.analyse_only else find_compacta(args.compacta)
@@ -106,7 +111,8 @@ def main(argv: list[str] | None = None) -> int:
         quick=args.quick,
         jobs=args.jobs,
         compacta=exe,
-        options={"shock": args.shock, "quasistatic": args.quasistatic, "demo": args.demo},
+        options={"shock": args.shock, "quasistatic": args.quasistatic, "rolling": args.rolling,
+                 "demo": args.demo},
         analyse_only=args.analyse_only,
         heartbeat=args.heartbeat,
         only=args.only,

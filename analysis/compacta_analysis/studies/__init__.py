@@ -17,6 +17,8 @@ NAMES = {
     "convergence": "convergence",
     "tiny": "tiny",
     "rolling": "rolling",
+    "piston": "piston",
+    "crossover": "crossover",
     "all": "suite",
 }
 

@@ -9,9 +9,11 @@ size, which is the same system A, N = 242; otherwise both at full size). A curve
 in both (the shock demo's system A is the rolling study's neck, μ_r = 1 main grid: the same
 scenarios, the same bits) is taken once.
 
-Each packing (one seed of one curve) is rescaled by its own plateau Ẽ_0 = ν_max/ν_0 − 1 and its
-own crossover σ̃_c (where its fitted power law meets Ẽ_0, fits.fit_above_crossover; packings
-without a fit are left out and counted). Points whose curve mean is consistent with Ẽ = 0
+Each packing (one seed of one curve) is rescaled either by its curve's scales (the mean Ẽ_0 of
+its seeds and the log-mean of their σ̃_c: the collapse of different systems, laws and μ_r) or by
+its own plateau Ẽ_0 = ν_max/ν_0 − 1 and its own crossover σ̃_c (where its fitted power law meets
+Ẽ_0, fits.fit_above_crossover; packings without a fit are left out and counted): the second also
+asks the seed-to-seed differences to scale, with the noise of each packing's σ̃_c estimate. Points whose curve mean is consistent with Ẽ = 0
 (rolling.compacted: compacted to V_min within the seed scatter) and points with Ẽ ≤ 0 stay out
 (no logarithm), as in the fits.
 
@@ -131,6 +133,21 @@ def deduplicate(ps: list[Packing]) -> tuple[list[Packing], list[str]]:
         seen[key] = p.dataset
         out.append(p)
     return out, notes
+
+
+def by_curve(ps: list[Packing]) -> list[Packing]:
+    """The packings rescaled by their curve's scales instead of their own: Ẽ_0 the mean over
+    the curve's packings, σ̃_c the log-mean over those with a crossover fit (NaN if none)."""
+    from dataclasses import replace
+
+    out = []
+    for name in dict.fromkeys(p.dataset for p in ps):
+        group = [p for p in ps if p.dataset == name]
+        E0 = float(np.mean([p.E0 for p in group]))
+        lsc = [math.log10(p.sigma_c) for p in group if np.isfinite(p.sigma_c) and p.sigma_c > 0]
+        sc = 10 ** float(np.mean(lsc)) if lsc else math.nan
+        out += [replace(p, E0=E0, sigma_c=sc) for p in group]
+    return out
 
 
 # ---- master curve and collapse measures ---------------------------------------------------------
@@ -358,7 +375,8 @@ def analyse(ctx: common.Context) -> dict:
     for name, sel in SUBSETS:
         chosen = [p for p in ps if sel(p)]
         if chosen:
-            results[name] = collapse(chosen)
+            results[f"{name}, per curve"] = collapse(by_curve(chosen))
+            results[f"{name}, per packing"] = collapse(chosen)
     datasets = {}
     for p in ps:
         d = datasets.setdefault(p.dataset, {"packings": 0, "with_crossover": 0, "N": p.count,
@@ -366,12 +384,17 @@ def analyse(ctx: common.Context) -> dict:
         d["packings"] += 1
         d["with_crossover"] += int(np.isfinite(p.sigma_c) and p.sigma_c > 0)
 
-    figs = figures(ctx, ps, results.get("all"))
+    figs = figures(ctx, by_curve(ps), results.get("all, per curve"), "crossover_scaling",
+                   "each packing by its curve's mean Ẽ_0 and σ̃_c")
+    figs += figures(ctx, ps, results.get("all, per packing"), "crossover_scaling_packings",
+                    "each packing by its own Ẽ_0 and σ̃_c")
     rep.add(
         f"Data: shock study {shock_dir} ({'demo' if (shock_sm or {}).get('demo') else ('quick' if (shock_sm or {}).get('quick') else 'full')} size), "
         f"rolling study {rolling_dir} ({'quick' if (rolling_sm or {}).get('quick') else 'full'} size): "
-        f"{len(ps)} packings in {len(datasets)} curves. Each packing is rescaled by its own Ẽ_0 "
-        "and σ̃_c; compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 stay out. "
+        f"{len(ps)} packings in {len(datasets)} curves. Each packing is rescaled by its curve's "
+        "Ẽ_0 (seed mean) and σ̃_c (log-mean over seeds) — 'per curve' — or by its own Ẽ_0 and "
+        "σ̃_c — 'per packing'; compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 "
+        "stay out. The claims use the per-curve scaling. "
         "Master curve f(x) = (1 + x^k)^(−β/k) fitted to the collapsed points; before scaling "
         "the same form with free amplitude and crossover (4 parameters). R: rms residual of "
         "log10 y; spread: sd of log10 y over the curves at fixed abscissa (after: bins of "
@@ -394,7 +417,7 @@ def analyse(ctx: common.Context) -> dict:
         m = r["master"]
         rows.append([
             name, r["packings_scaled"], r["points"], fmt(m["beta"], m["beta_err"]),
-            fmt(m["k"], m["k_err"]), f"{r['rms_before']:.3f}", f"{r['rms_after']:.3f}",
+            _k_text(m["k"], m["k_err"]), f"{r['rms_before']:.3f}", f"{r['rms_after']:.3f}",
             f"{r['rms_ratio']:.2f}",
             f"{r['spread_before']:.3f} → {r['spread_after']:.3f} ({r['spread_ratio']:.2f})",
             (f"{r['chi2_dof']:.2f} ({r['dof']} dof)" if np.isfinite(r.get("chi2_dof", math.nan))
@@ -408,7 +431,7 @@ def analyse(ctx: common.Context) -> dict:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
 
     for name, r in results.items():
-        if "error" in r:
+        if "error" in r or not name.endswith("per curve"):
             continue
         chi = r.get("chi2_dof", math.nan)
         good = r["rms_ratio"] < 0.5 and r["spread_ratio"] < 1.0
@@ -444,7 +467,15 @@ def analyse(ctx: common.Context) -> dict:
     return summary
 
 
-def figures(ctx, ps: list[Packing], allres: dict | None) -> list[tuple[str, str]]:
+def _k_text(k: float, err: float) -> str:
+    """The master curve's sharpness k; a sharp knee leaves it unconstrained (error > k)."""
+    if np.isfinite(err) and err < k:
+        return fmt(k, err)
+    return f"{k:.2g} (unconstrained)"
+
+
+def figures(ctx, ps: list[Packing], allres: dict | None, name: str,
+            how: str) -> list[tuple[str, str]]:
     out = []
     if not ps:
         return out
@@ -474,9 +505,9 @@ def figures(ctx, ps: list[Packing], allres: dict | None) -> list[tuple[str, str]
     a1.legend(fontsize=5, ncol=2)
     a2.set_xlabel("σ̃ / σ̃_c")
     a2.set_ylabel("Ẽ / Ẽ_0")
-    a2.set_title("each packing by its own Ẽ_0 and σ̃_c")
-    plots.save(fig, ctx.out, "crossover_scaling")
-    out.append(("crossover_scaling", "Every ballistic shock curve (one line per packing; colours: "
-                "curves) before and after scaling by the packing's plateau Ẽ_0 and crossover "
-                "σ̃_c, with the master curve fitted to all collapsed points."))
+    a2.set_title(how, fontsize=9)
+    plots.save(fig, ctx.out, name)
+    out.append((name, "Every ballistic shock curve (one line per packing; colours: curves) "
+                f"before and after scaling, {how}, with the master curve fitted to all "
+                "collapsed points."))
     return out

@@ -309,7 +309,9 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         "third of the column), A_floor the same next to the floor; δ: paired by "
         f"seed against M_p/M = {m_ref:g}. Means ± standard errors over seeds. Width: "
         "a exp(−d/λ) fitted to the seed-mean paired excess profile (upper half of the column), "
-        "shown only where its amplitude a exceeds 2 fit errors.",
+        "shown only where its amplitude a exceeds 2 fit errors. t_end: when the runs stopped "
+        "(at rest, or max_time); below the crossover a run whose piston creeps on stops at "
+        "max_time, so runs of different M_p can be compared at different times.",
         "",
     )
     for x, rx in results.items():
@@ -318,7 +320,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         for m, v in rx.items():
             wf = v["width_fit"]
             rows.append([
-                f"{m:g}", f"{v['at_rest']}/{v['runs']}", fmt(v["nu"]["mean"], v["nu"]["sem"], 3),
+                f"{m:g}", f"{v['at_rest']}/{v['runs']}", f"{v['time']['mean']:.4g}",
+                fmt(v["nu"]["mean"], v["nu"]["sem"], 3),
                 fmt(v["E"]["mean"], v["E"]["sem"]), fmt(v["dE"]["mean"], v["dE"]["sem"]),
                 fmt(v["nu_bulk"]["mean"], v["nu_bulk"]["sem"], 3),
                 fmt(v["A_top"]["mean"], v["A_top"]["sem"]),
@@ -328,7 +331,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 fmt(v["dA_floor"]["mean"], v["dA_floor"]["sem"]),
                 _width_text(wf),
             ])
-        rep.table(["M_p/M", "at rest", "ν", "Ẽ", "δẼ", "ν_bulk", "A (piston)", "δA (piston)",
+        rep.table(["M_p/M", "at rest", "t_end (mean)", "ν", "Ẽ", "δẼ", "ν_bulk", "A (piston)", "δA (piston)",
                    f"δA ({LAYER_WIDE:g} r)", "A (floor)", "δA (floor)",
                    "exp. fit of the excess: a, λ [r]"], rows)
         if x in verdicts:

@@ -26,6 +26,8 @@ face at H = N π r²/(ν L_x) (the run's final ν): bins of BIN r from the pisto
 - width: an exponential δν(d) = a exp(−d/λ) fitted to the seed-mean paired excess profile
   ν(d; M_p) − ν(d; M_min) with its standard errors; quoted only where the amplitude is
   significant;
+- G = ν(upper half) − ν(lower half) of the column (each half without its wall layer), paired
+  δG: a broad inhomogeneity, should the excess spread over more than a few diameters;
 - Ẽ against M_p, and its paired change.
 Every uncertainty is the standard error over seeds (n = 3 at the demo and full sizes). The
 verdict calls an inhomogeneity "seen" at a stress when δA at the heaviest piston exceeds 2
@@ -157,10 +159,14 @@ def rest_profile(run_dir: Path, nu_final: float, bin_width: float = BIN) -> dict
     floor = mean_between(0.0, layer)
     bulk = mean_between(height / 3.0, 2.0 * height / 3.0)
     whole = mean_between(0.0, height)
+    # A broad inhomogeneity: the upper half of the column against the lower half, each
+    # without its wall layer.
+    upper = mean_between(height / 2.0, height - layer)
+    lower = mean_between(layer, height / 2.0)
     return {"height": height, "period_x": lx, "d": d_edges[:-1] + 0.5 * bin_width, "nu": nu_d,
             "nu_top": top, "nu_floor": floor, "nu_bulk": bulk, "nu_whole": whole,
             "A_top": top - bulk, "A_wide": top_wide - bulk, "A_floor": floor - bulk,
-            "layer": layer}
+            "G": upper - lower, "layer": layer}
 
 
 def fit_width(d: np.ndarray, excess: np.ndarray, err: np.ndarray) -> tuple[float, float, float, float]:
@@ -242,6 +248,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 ex_mean = ex_sem = d = np.zeros(0)
             dA = _msem([p["A_top"] - q["A_top"] for p, q in paired])
             dAw = _msem([p["A_wide"] - q["A_wide"] for p, q in paired])
+            dG = _msem([p["G"] - q["G"] for p, q in paired])
             dAf = _msem([p["A_floor"] - q["A_floor"] for p, q in paired])
             dE = _msem([p["E"] - q["E"] for p, q in paired])
             half = d <= 0.5 * min(p["height"] for p in runs_m) if d.size else d
@@ -259,7 +266,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 "A_top": _msem([p["A_top"] for p in runs_m]),
                 "A_wide": _msem([p["A_wide"] for p in runs_m]),
                 "A_floor": _msem([p["A_floor"] for p in runs_m]),
-                "dA_top": dA, "dA_wide": dAw, "dA_floor": dAf, "dE": dE,
+                "G": _msem([p["G"] for p in runs_m]),
+                "dA_top": dA, "dA_wide": dAw, "dA_floor": dAf, "dG": dG, "dE": dE,
                 "width_fit": {"a": a, "a_err": a_err, "lambda": lam, "lambda_err": lam_err},
                 "excess_profile": {"d": d, "mean": ex_mean, "sem": ex_sem},
                 "profile": _mean_profile(runs_m),
@@ -288,6 +296,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         wf = heavy["width_fit"]
         verdicts[x] = {"verdict": v, "significant": bool(sig), "heaviest": masses[-1],
                        "dA_top": dA, "dA_wide": heavy["dA_wide"], "dA_floor": dAf,
+                       "dG": heavy["dG"],
                        "trend_per_decade": slope,
                        "width": wf if sig else None}
 
@@ -306,7 +315,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         f"Profiles at rest from final_packing.csv (exact segment areas), against the distance d "
         f"from the piston face in bins of {BIN:g} r. A = ν(0 < d < {LAYER:g} r) − ν_bulk "
         f"(the layer of disks touching the piston; also over {LAYER_WIDE:g} r; ν_bulk: middle "
-        "third of the column), A_floor the same next to the floor; δ: paired by "
+        "third of the column), A_floor the same next to the floor; G = ν(upper half) − "
+        "ν(lower half), each without its wall layer (a broad inhomogeneity); δ: paired by "
         f"seed against M_p/M = {m_ref:g}. Means ± standard errors over seeds. Width: "
         "a exp(−d/λ) fitted to the seed-mean paired excess profile (upper half of the column), "
         "shown only where its amplitude a exceeds 2 fit errors. t_end: when the runs stopped "
@@ -329,10 +339,12 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 fmt(v["dA_wide"]["mean"], v["dA_wide"]["sem"]),
                 fmt(v["A_floor"]["mean"], v["A_floor"]["sem"]),
                 fmt(v["dA_floor"]["mean"], v["dA_floor"]["sem"]),
+                fmt(v["G"]["mean"], v["G"]["sem"]), fmt(v["dG"]["mean"], v["dG"]["sem"]),
                 _width_text(wf),
             ])
         rep.table(["M_p/M", "at rest", "t_end (mean)", "ν", "Ẽ", "δẼ", "ν_bulk", "A (piston)", "δA (piston)",
-                   f"δA ({LAYER_WIDE:g} r)", "A (floor)", "δA (floor)",
+                   f"δA ({LAYER_WIDE:g} r)", "A (floor)", "δA (floor)", "G (upper − lower)",
+                   "δG",
                    "exp. fit of the excess: a, λ [r]"], rows)
         if x in verdicts:
             vd = verdicts[x]
@@ -340,7 +352,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
             rep.add(
                 f"Heaviest piston (M_p/M = {vd['heaviest']:g}): δA = "
                 f"{fmt(vd['dA_top']['mean'], vd['dA_top']['sem'])} at the piston, "
-                f"{fmt(vd['dA_floor']['mean'], vd['dA_floor']['sem'])} at the floor; trend of A "
+                f"{fmt(vd['dA_floor']['mean'], vd['dA_floor']['sem'])} at the floor, δG = "
+                f"{fmt(vd['dG']['mean'], vd['dG']['sem'])} (upper − lower half); trend of A "
                 f"with log10 M_p: {fmt(tr['mean'], tr['sem'])} per decade (mean of the per-seed "
                 f"slopes). Verdict: **{vd['verdict']}**.",
                 "",
@@ -419,7 +432,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
 
 def _width_text(wf: dict) -> str:
     a, ae, lam, le = wf["a"], wf["a_err"], wf["lambda"], wf["lambda_err"]
-    if not (np.isfinite(a) and np.isfinite(ae) and abs(a) > 2 * ae and np.isfinite(lam)):
+    if not (np.isfinite(a) and np.isfinite(ae) and abs(a) > 2 * ae and np.isfinite(lam)
+            and np.isfinite(le) and le < lam and lam < 100.0):
         return "–"
     return f"{fmt(a, ae)}, {fmt(lam, le)}"
 

@@ -65,6 +65,15 @@ def settings(quick: bool, demo: bool = False) -> dict:
             "masses": masses, "stresses": [1e-3, 1.0]}
 
 
+def rest_time(sigma: float, mass: float) -> float:
+    """The studies' rest window 5 σ̃^(−1/2) (common.rest_settings), times √(M_p/M) for pistons
+    heavier than the disks: a heavy piston starting from rest accelerates as σ L_x/M_p, and
+    within the studies' window its mean speed can stay below the rest threshold 10⁻² √σ̃
+    before it has moved at all (seen: M_p = 10 M at σ̃ = 10⁻³, N = 242, 'at rest' at
+    t = 5 σ̃^(−1/2) after 0.05 r). The piston's own time scale grows as √M_p."""
+    return common.rest_settings(sigma)["rest_time"] * max(1.0, math.sqrt(mass))
+
+
 def max_time(count: int, aspect: float, quick: bool, mass: float) -> float:
     """The shock study's max_time, times √(M_p/M) for pistons heavier than the disks (their
     oscillation period and stopping time grow as √M_p)."""
@@ -92,11 +101,12 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
         for m in s["masses"]:
             packing = common.ballistic(n, a, seed, m)
             for x in s["stresses"]:
-                rest = common.rest_settings(x)
+                rt = rest_time(x, m)
                 sc = common.shock(
                     packing, x, max_time(n, a, quick, m),
-                    output={"profile_interval": 0.5 * rest["rest_time"], "profile_bins": 20,
+                    output={"profile_interval": 0.5 * rt, "profile_bins": 20,
                             "series_interval": 0.05 / math.sqrt(x)},
+                    protocol={"rest_time": rt},
                 )
                 specs.append(RunSpec(run_id(m, x, seed), sc,
                                      cost=n * (1 + 0.3 * abs(math.log10(x))) * max(1.0, math.sqrt(m)),
@@ -309,7 +319,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         f"{', '.join(f'{m:g}' for m in s['masses'])} (M = N π ρ r²); a V_min run per packing "
         f"(M_p/M = {VMIN_MASS:g}) for ν_max. Numerics: ε = {common.TOLERANCE:g}, Δt = "
         f"{common.time_step(s['stresses'][0]):g} and {common.time_step(s['stresses'][-1]):g}, "
-        f"rolling law {common.ROLLING_LAW}, μ_r = {common.MU_R:g}; max_time 40 H_0 √max(1, M_p/M)"
+        f"rolling law {common.ROLLING_LAW}, μ_r = {common.MU_R:g}; rest window 5 σ̃^(−1/2) "
+        "√max(1, M_p/M); max_time 40 H_0 √max(1, M_p/M)"
         + (" (quick: max(300, 15 H_0) √max(1, M_p/M))" if ctx.quick else "") + ".",
         "",
         f"Profiles at rest from final_packing.csv (exact segment areas), against the distance d "

@@ -49,6 +49,8 @@ from . import common, rolling
 
 LN10 = math.log(10.0)
 BIN_DECADES = 0.5  # width of the x bins of the spread measure [decades]
+K_MIN, K_MAX = 0.3, 50.0  # bounds of the master curve's sharpness k: from a crossover spread over
+# ~ 3 decades (below, the form degenerates into a shallow slope through everything) to a corner
 
 
 @dataclass
@@ -172,7 +174,7 @@ def fit_master(x, ly, w=None) -> tuple[float, float, float, float, np.ndarray]:
 
     best = None
     for k0 in (0.5, 1.0, 2.0, 4.0):
-        r = least_squares(res, (0.7, k0), bounds=([0.0, 0.05], [5.0, 50.0]))
+        r = least_squares(res, (0.7, k0), bounds=([0.0, K_MIN], [5.0, K_MAX]))
         if best is None or r.cost < best.cost:
             best = r
     beta, k = best.x
@@ -194,7 +196,7 @@ def fit_raw(sigma, lE) -> tuple[np.ndarray, np.ndarray]:
     for ls0 in (-4.0, -3.0, -2.0, -1.0, 0.0):
         for k0 in (1.0, 3.0):
             r = least_squares(res, (float(np.max(lE)), ls0, 0.7, k0),
-                              bounds=([-5, -9, 0.0, 0.05], [5, 5, 5.0, 50.0]))
+                              bounds=([-5, -9, 0.0, K_MIN], [5, 5, 5.0, K_MAX]))
             if best is None or r.cost < best.cost:
                 best = r
     return best.x, res(best.x)
@@ -394,7 +396,10 @@ def analyse(ctx: common.Context) -> dict:
         f"{len(ps)} packings in {len(datasets)} curves. Each packing is rescaled by its curve's "
         "Ẽ_0 (seed mean) and σ̃_c (log-mean over seeds) — 'per curve' — or by its own Ẽ_0 and "
         "σ̃_c — 'per packing'; compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 "
-        "stay out. The claims use the per-curve scaling. "
+        "stay out. The claims use the per-curve scaling. With a single curve the 'before' fit "
+        "already has that curve's own amplitude and crossover, so R after/before ≥ 1 there: the "
+        "ratio tests a collapse only where several curves are scaled together. "
+        f"The sharpness k is bounded to [{K_MIN:g}, {K_MAX:g}]. "
         "Master curve f(x) = (1 + x^k)^(−β/k) fitted to the collapsed points; before scaling "
         "the same form with free amplitude and crossover (4 parameters). R: rms residual of "
         "log10 y; spread: sd of log10 y over the curves at fixed abscissa (after: bins of "

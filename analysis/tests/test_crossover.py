@@ -75,7 +75,7 @@ class CrossoverStudy(unittest.TestCase):
                                  options={"shock": d / "shock", "rolling": d / "rolling"})
             out = crossover.analyse(ctx)
             self.assertEqual(out["study"], "crossover")
-            allr = out["subsets"]["all, per packing"]
+            allr = out["subsets"]["all, σ̃_c per packing"]
             self.assertEqual(allr["packings"], 9)  # 3 shock + 6 rolling; the copy taken once
             self.assertTrue(any("taken once" in n for n in out["notes"]))
             self.assertAlmostEqual(allr["master"]["beta"], BETA, delta=0.03)
@@ -84,15 +84,24 @@ class CrossoverStudy(unittest.TestCase):
             self.assertLess(allr["spread_ratio"], 0.3)
             self.assertLess(allr["rms_after"], 2 * NOISE / math.log(10))
             self.assertTrue(0.3 < allr["chi2_dof"] < 3.0, allr["chi2_dof"])
-            self.assertIn("load (every μ_r), per curve", out["subsets"])
-            self.assertLess(out["subsets"]["all, per curve"]["rms_ratio"], 0.5)
+            self.assertIn("load (every μ_r), σ̃_½ per curve", out["subsets"])
+            self.assertLess(out["subsets"]["all, σ̃_c per curve"]["rms_ratio"], 0.5)
             report = (d / "out" / "report.md").read_text()
             self.assertIn("Collapse quality", report)
-            self.assertIn("collapses", report)
+            self.assertIn("collapses within the errors", report)
             self.assertTrue((d / "out" / "crossover_scaling_packings.png").is_file())
             self.assertTrue((d / "out" / "crossover_scaling.png").is_file())
             on_disk = json.loads((d / "out" / "summary.json").read_text())
-            self.assertEqual(on_disk["subsets"]["all, per packing"]["points"], allr["points"])
+            self.assertEqual(on_disk["subsets"]["all, σ̃_c per packing"]["points"], allr["points"])
+
+    def test_half_drop_stress_of_the_scaling_function(self):
+        rng = np.random.default_rng(7)
+        p = crossover.packings_from_shock(shock_summary(rng))[0]
+        p.E = p.E0 * (1 + (p.sigma / p.sigma_c) ** K) ** (-BETA / K)  # exact
+        # (1 + x^k)^(−β/k) = 1/2 at x = (2^(k/β) − 1)^(1/k); log-log interpolation on the grid
+        x_half = (2 ** (K / BETA) - 1) ** (1 / K)
+        self.assertAlmostEqual(math.log10(crossover.half_drop_stress(p) / p.sigma_c),
+                               math.log10(x_half), delta=0.03)
 
     def test_wrong_scales_do_not_collapse(self):
         rng = np.random.default_rng(6)

@@ -13,7 +13,10 @@ Each packing (one seed of one curve) is rescaled either by its curve's scales (t
 its seeds and the log-mean of their σ̃_c: the collapse of different systems, laws and μ_r) or by
 its own plateau Ẽ_0 = ν_max/ν_0 − 1 and its own crossover σ̃_c (where its fitted power law meets
 Ẽ_0, fits.fit_above_crossover; packings without a fit are left out and counted): the second also
-asks the seed-to-seed differences to scale, with the noise of each packing's σ̃_c estimate. Points whose curve mean is consistent with Ẽ = 0
+asks the seed-to-seed differences to scale, with the noise of each packing's σ̃_c estimate.
+Besides the studies' σ̃_c (a property of the power-law fit: for a curve that bends onto a floor,
+its shallow fit meets Ẽ_0 decades below the knee), the half-drop stress σ̃_½ (where Ẽ/Ẽ_0 = 1/2,
+interpolated; half_drop_stress) is tried as the crossover scale: it needs no power law. Points whose curve mean is consistent with Ẽ = 0
 (rolling.compacted: compacted to V_min within the seed scatter) and points with Ẽ ≤ 0 stay out
 (no logarithm), as in the fits.
 
@@ -48,6 +51,8 @@ from ..report import Claim, Report, fmt
 from . import common, rolling
 
 LN10 = math.log(10.0)
+CHI2_OK = 2.0  # χ²/dof at or below which the curves collapse within their seed scatter
+SPREAD_OK = 0.7  # spread ratio below which the scaling gathers the curves
 BIN_DECADES = 0.5  # width of the x bins of the spread measure [decades]
 K_MIN, K_MAX = 0.3, 50.0  # bounds of the master curve's sharpness k: from a crossover spread over
 # ~ 3 decades (below, the form degenerates into a shallow slope through everything) to a corner
@@ -135,6 +140,27 @@ def deduplicate(ps: list[Packing]) -> tuple[list[Packing], list[str]]:
         seen[key] = p.dataset
         out.append(p)
     return out, notes
+
+
+def half_drop_stress(p: Packing) -> float:
+    """σ̃_½: the lowest stress at which Ẽ/Ẽ_0 has fallen to 1/2, interpolated in log-log between
+    the neighbouring points (NaN if it never does): a crossover scale that needs no power law."""
+    order = np.argsort(p.sigma)
+    s, y = p.sigma[order], p.E[order] / p.E0
+    for j in range(1, s.size):
+        if y[j] <= 0.5 and y[j - 1] > 0.5:
+            if y[j] <= 0:
+                return float(s[j])
+            t = (math.log10(0.5) - math.log10(y[j - 1])) / (math.log10(y[j]) - math.log10(y[j - 1]))
+            return float(10 ** (math.log10(s[j - 1]) + t * math.log10(s[j] / s[j - 1])))
+    return math.nan
+
+
+def with_half_drop(ps: list[Packing]) -> list[Packing]:
+    """The packings with σ̃_½ in place of their σ̃_c."""
+    from dataclasses import replace
+
+    return [replace(p, sigma_c=half_drop_stress(p)) for p in ps]
 
 
 def by_curve(ps: list[Packing]) -> list[Packing]:
@@ -377,8 +403,10 @@ def analyse(ctx: common.Context) -> dict:
     for name, sel in SUBSETS:
         chosen = [p for p in ps if sel(p)]
         if chosen:
-            results[f"{name}, per curve"] = collapse(by_curve(chosen))
-            results[f"{name}, per packing"] = collapse(chosen)
+            results[f"{name}, σ̃_c per curve"] = collapse(by_curve(chosen))
+            results[f"{name}, σ̃_c per packing"] = collapse(chosen)
+            results[f"{name}, σ̃_½ per curve"] = collapse(by_curve(with_half_drop(chosen)))
+            results[f"{name}, σ̃_½ per packing"] = collapse(with_half_drop(chosen))
     datasets = {}
     for p in ps:
         d = datasets.setdefault(p.dataset, {"packings": 0, "with_crossover": 0, "N": p.count,
@@ -386,16 +414,19 @@ def analyse(ctx: common.Context) -> dict:
         d["packings"] += 1
         d["with_crossover"] += int(np.isfinite(p.sigma_c) and p.sigma_c > 0)
 
-    figs = figures(ctx, by_curve(ps), results.get("all, per curve"), "crossover_scaling",
+    figs = figures(ctx, by_curve(ps), results.get("all, σ̃_c per curve"), "crossover_scaling",
                    "each packing by its curve's mean Ẽ_0 and σ̃_c")
-    figs += figures(ctx, ps, results.get("all, per packing"), "crossover_scaling_packings",
+    figs += figures(ctx, ps, results.get("all, σ̃_c per packing"), "crossover_scaling_packings",
                     "each packing by its own Ẽ_0 and σ̃_c")
+    figs += figures(ctx, by_curve(with_half_drop(ps)), results.get("all, σ̃_½ per curve"),
+                    "crossover_scaling_half", "each packing by its curve's mean Ẽ_0 and σ̃_½")
     rep.add(
         f"Data: shock study {shock_dir} ({'demo' if (shock_sm or {}).get('demo') else ('quick' if (shock_sm or {}).get('quick') else 'full')} size), "
         f"rolling study {rolling_dir} ({'quick' if (rolling_sm or {}).get('quick') else 'full'} size): "
         f"{len(ps)} packings in {len(datasets)} curves. Each packing is rescaled by its curve's "
         "Ẽ_0 (seed mean) and σ̃_c (log-mean over seeds) — 'per curve' — or by its own Ẽ_0 and "
-        "σ̃_c — 'per packing'; compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 "
+        "σ̃_c — 'per packing'; as crossover scale either the studies' σ̃_c (the fitted power law "
+        "meets Ẽ_0) or σ̃_½ (Ẽ = Ẽ_0/2, interpolated); compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 "
         "stay out. The claims use the per-curve scaling. With a single curve the 'before' fit "
         "already has that curve's own amplitude and crossover, so R after/before ≥ 1 there: the "
         "ratio tests a collapse only where several curves are scaled together. "
@@ -436,15 +467,18 @@ def analyse(ctx: common.Context) -> dict:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
 
     for name, r in results.items():
-        if "error" in r or not name.endswith("per curve"):
+        if "error" in r or not name.endswith("per curve") or not (
+                name.startswith("all") or name.startswith("neck")):
             continue
         chi = r.get("chi2_dof", math.nan)
-        good = r["rms_ratio"] < 0.5 and r["spread_ratio"] < 1.0
-        if np.isfinite(chi):
-            v = ("collapses within the errors" if chi <= 2.0 else
-                 "collapses, not within the errors" if good else "does not collapse")
+        sp = r["spread_ratio"]
+        if np.isfinite(chi) and chi <= CHI2_OK:
+            v = "collapses within the errors"
+        elif np.isfinite(sp) and sp < SPREAD_OK:
+            v = (f"gathers the curves (spread ×{sp:.2f}) but not within the errors"
+                 + (f" (χ²/dof = {chi:.1f})" if np.isfinite(chi) else ""))
         else:
-            v = "collapses" if good else "does not collapse"
+            v = "does not collapse"
         rep.claim(Claim(
             f"One scaling function Ẽ/Ẽ_0 = f(σ̃/σ̃_c) for all curves: {name}",
             "proposed (outlook)",
@@ -454,7 +488,7 @@ def analyse(ctx: common.Context) -> dict:
             + f"; master β = {fmt(r['master']['beta'], r['master']['beta_err'])}",
             "crossover_scaling",
             v,
-            "collapse: R ratio < 0.5 and spread ratio < 1; within errors: χ²/dof ≤ 2",
+            f"within the errors: χ²/dof ≤ {CHI2_OK:g}; gathers: spread ratio < {SPREAD_OK:g}",
         ))
     summary = {
         "study": "crossover",

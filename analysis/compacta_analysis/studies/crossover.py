@@ -28,7 +28,8 @@ Collapse quality, on log10 y (y = Ẽ/Ẽ_0 after scaling, Ẽ before):
   scaling gathers the curves);
 - spread at fixed abscissa: in bins of half a decade of x (after) or at each σ̃ of the grid
   (before), the standard deviation of log10 y over the curves in it, averaged over bins with
-  ≥ 2 curves; and the ratio;
+  ≥ 2 curves; and the ratio; the same on the crossover region alone (points with
+  Ẽ/Ẽ_0 ≥ NEAR = 0.2, above the floors and the compaction to V_min);
 - χ²/dof: per curve and σ̃ the seed mean of the packings' residuals about the master curve
   (each at its own σ̃/σ̃_c) against its standard error over the seeds (chi2_of_means): ≈ 1 when
   the curves differ from one master curve only by their seed scatter. Curves of one seed have
@@ -54,6 +55,7 @@ LN10 = math.log(10.0)
 CHI2_OK = 2.0  # χ²/dof at or below which the curves collapse within their seed scatter
 SPREAD_OK = 0.7  # spread ratio below which the scaling gathers the curves
 BIN_DECADES = 0.5  # width of the x bins of the spread measure [decades]
+NEAR = 0.2  # the crossover region: points with Ẽ/Ẽ_0 ≥ NEAR (above the floors and V_min)
 K_MIN, K_MAX = 0.3, 50.0  # bounds of the master curve's sharpness k: from a crossover spread over
 # ~ 3 decades (below, the form degenerates into a shallow slope through everything) to a corner
 
@@ -265,6 +267,7 @@ def collapse(ps: list[Packing]) -> dict:
     use = [p for p in ps if np.isfinite(p.sigma_c) and p.sigma_c > 0 and p.E0 > 0]
     pts_x, pts_ly, raw_s, raw_le = [], [], [], []
     after_curves, before_curves = [], []
+    near_after, near_before = [], []  # the crossover region: Ẽ/Ẽ_0 ≥ NEAR
     for p in use:
         keep = ~p.excluded & (p.E > 0)
         if not keep.any():
@@ -277,6 +280,10 @@ def collapse(ps: list[Packing]) -> dict:
         raw_le.append(np.log10(p.E[keep]))
         after_curves.append((np.log10(x), ly))
         before_curves.append((np.log10(p.sigma[keep]), np.log10(p.E[keep])))
+        near = ly >= math.log10(NEAR)
+        if near.any():
+            near_after.append((np.log10(x[near]), ly[near]))
+            near_before.append((np.log10(p.sigma[keep][near]), np.log10(p.E[keep][near])))
     out = {"packings": len(ps), "packings_scaled": len(after_curves),
            "packings_without_crossover": len(ps) - len(use),
            "datasets": sorted({p.dataset for p in use})}
@@ -290,6 +297,8 @@ def collapse(ps: list[Packing]) -> dict:
     r_after, r_before = rms(res_after), rms(res_before)
     sp_after, nb_after = spread_binned(after_curves, BIN_DECADES)
     sp_before, nb_before = spread_binned(before_curves, None)
+    nsp_after, _ = spread_binned(near_after, BIN_DECADES)
+    nsp_before, _ = spread_binned(near_before, None)
     out.update({
         "points": int(x.size),
         "master": {"beta": beta, "beta_err": beta_err, "k": k, "k_err": k_err},
@@ -299,6 +308,8 @@ def collapse(ps: list[Packing]) -> dict:
         "spread_after": sp_after, "spread_after_bins": nb_after,
         "spread_before": sp_before, "spread_before_bins": nb_before,
         "spread_ratio": sp_after / sp_before if sp_before > 0 else math.nan,
+        "near_spread_after": nsp_after, "near_spread_before": nsp_before,
+        "near_spread_ratio": nsp_after / nsp_before if nsp_before > 0 else math.nan,
     })
     out.update(chi2_of_means(use, beta, k))
     return out
@@ -448,7 +459,7 @@ def analyse(ctx: common.Context) -> dict:
     rows = []
     for name, r in results.items():
         if "error" in r:
-            rows.append([name, r["packings_scaled"], "–", "–", "–", "–", "–", "–", "–", "–"])
+            rows.append([name, r["packings_scaled"]] + ["–"] * 9)
             continue
         m = r["master"]
         rows.append([
@@ -456,11 +467,14 @@ def analyse(ctx: common.Context) -> dict:
             _k_text(m["k"], m["k_err"]), f"{r['rms_before']:.3f}", f"{r['rms_after']:.3f}",
             f"{r['rms_ratio']:.2f}",
             f"{r['spread_before']:.3f} → {r['spread_after']:.3f} ({r['spread_ratio']:.2f})",
+            f"{r['near_spread_before']:.3f} → {r['near_spread_after']:.3f} "
+            f"({r['near_spread_ratio']:.2f})",
             (f"{r['chi2_dof']:.2f} ({r['dof']} dof)" if np.isfinite(r.get("chi2_dof", math.nan))
              else "n/a"),
         ])
     rep.table(["data", "packings", "points", "master β", "master k", "R before", "R after",
-               "R after/before", "spread before → after (ratio)", "χ²/dof (means)"], rows)
+               "R after/before", "spread before → after (ratio)",
+               f"spread where Ẽ/Ẽ_0 ≥ {NEAR:g}", "χ²/dof (means)"], rows)
     for name, cap in figs:
         rep.figure(name, cap)
     if notes:
@@ -483,7 +497,8 @@ def analyse(ctx: common.Context) -> dict:
             f"One scaling function Ẽ/Ẽ_0 = f(σ̃/σ̃_c) for all curves: {name}",
             "proposed (outlook)",
             f"R {r['rms_before']:.3f} → {r['rms_after']:.3f} (×{r['rms_ratio']:.2f}), spread "
-            f"×{r['spread_ratio']:.2f}, χ²/dof = "
+            f"×{r['spread_ratio']:.2f} (×{r['near_spread_ratio']:.2f} where Ẽ/Ẽ_0 ≥ {NEAR:g}), "
+            "χ²/dof = "
             + (f"{chi:.2f}" if np.isfinite(chi) else "n/a")
             + f"; master β = {fmt(r['master']['beta'], r['master']['beta_err'])}",
             "crossover_scaling",

@@ -471,7 +471,8 @@ def _trend(rx, masses, seeds, per_run, x) -> dict:
 
 def figures(ctx, s, results, per_run, loaded, specs) -> list[tuple[str, str]]:
     out = []
-    if not results or not any(results.values()):
+    results = {x: rx for x, rx in results.items() if rx}  # stresses not run (--only) drawn not
+    if not results:
         return out
     cmap = plots.plt.get_cmap("viridis")
     masses = s["masses"]

@@ -16,9 +16,9 @@ its own plateau Ẽ_0 = ν_max/ν_0 − 1 and its own crossover σ̃_c (where it
 asks the seed-to-seed differences to scale, with the noise of each packing's σ̃_c estimate.
 Besides the studies' σ̃_c (a property of the power-law fit: for a curve that bends onto a floor,
 its shallow fit meets Ẽ_0 decades below the knee), the half-drop stress σ̃_½ (where Ẽ/Ẽ_0 = 1/2,
-interpolated; half_drop_stress) is tried as the crossover scale: it needs no power law. Points whose curve mean is consistent with Ẽ = 0
-(rolling.compacted: compacted to V_min within the seed scatter) and points with Ẽ ≤ 0 stay out
-(no logarithm), as in the fits.
+interpolated; half_drop_stress) is tried as the crossover scale: it needs no power law. Points
+whose curve mean is consistent with Ẽ = 0 (rolling.compacted: compacted to V_min within the
+seed scatter) and points with Ẽ ≤ 0 stay out (no logarithm), as in the fits.
 
 Collapse quality, on log10 y (y = Ẽ/Ẽ_0 after scaling, Ẽ before):
 - master curve f(x) = (1 + x^k)^(−β/k) (plateau 1 for x ≪ 1, x^(−β) for x ≫ 1: the two
@@ -245,7 +245,8 @@ def rms(v) -> float:
     return float(np.sqrt(np.mean(v * v))) if v.size else math.nan
 
 
-def spread_binned(curves: list[tuple[np.ndarray, np.ndarray]], width: float | None) -> tuple[float, int]:
+def spread_binned(curves: list[tuple[np.ndarray, np.ndarray]],
+                  width: float | None) -> tuple[float, int]:
     """Mean over abscissa bins (log10 width `width`; None: exact abscissa values) of the sd of
     log10 y over the curves with a point in the bin (each curve's points in a bin averaged
     first); bins with ≥ 2 curves. Returns (mean sd, bins used)."""
@@ -431,14 +432,18 @@ def analyse(ctx: common.Context) -> dict:
                     "each packing by its own Ẽ_0 and σ̃_c")
     figs += figures(ctx, by_curve(with_half_drop(ps)), results.get("all, σ̃_½ per curve"),
                     "crossover_scaling_half", "each packing by its curve's mean Ẽ_0 and σ̃_½")
+    def size(sm):
+        sm = sm or {}
+        return "demo" if sm.get("demo") else ("quick" if sm.get("quick") else "full")
+
     rep.add(
-        f"Data: shock study {shock_dir} ({'demo' if (shock_sm or {}).get('demo') else ('quick' if (shock_sm or {}).get('quick') else 'full')} size), "
-        f"rolling study {rolling_dir} ({'quick' if (rolling_sm or {}).get('quick') else 'full'} size): "
+        f"Data: shock study {shock_dir} ({size(shock_sm)} size), "
+        f"rolling study {rolling_dir} ({size(rolling_sm)} size): "
         f"{len(ps)} packings in {len(datasets)} curves. Each packing is rescaled by its curve's "
         "Ẽ_0 (seed mean) and σ̃_c (log-mean over seeds) — 'per curve' — or by its own Ẽ_0 and "
         "σ̃_c — 'per packing'; as crossover scale either the studies' σ̃_c (the fitted power law "
-        "meets Ẽ_0) or σ̃_½ (Ẽ = Ẽ_0/2, interpolated); compacted points (curve mean consistent with Ẽ = 0) and Ẽ ≤ 0 "
-        "stay out. The claims use the per-curve scaling. With a single curve the 'before' fit "
+        "meets Ẽ_0) or σ̃_½ (Ẽ = Ẽ_0/2, interpolated); compacted points (curve mean "
+        "consistent with Ẽ = 0) and Ẽ ≤ 0 stay out. The claims use the per-curve scaling. With a single curve the 'before' fit "
         "already has that curve's own amplitude and crossover, so R after/before ≥ 1 there: the "
         "ratio tests a collapse only where several curves are scaled together. "
         f"The sharpness k is bounded to [{K_MIN:g}, {K_MAX:g}]. "
@@ -543,13 +548,15 @@ def figures(ctx, ps: list[Packing], allres: dict | None, name: str,
         keep = ~p.excluded & (p.E > 0)
         first = p is next(q for q in ps if q.dataset == p.dataset)
         kw = dict(i=i, markersize=3, linestyle="-", linewidth=0.5, capsize=0)
-        plots.errorbars(a1, p.sigma[keep], p.E[keep], None, label=p.dataset if first else None, **kw)
+        plots.errorbars(a1, p.sigma[keep], p.E[keep], None, label=p.dataset if first else None,
+                        **kw)
         if np.isfinite(p.sigma_c) and p.sigma_c > 0:
             plots.errorbars(a2, p.sigma[keep] / p.sigma_c, p.E[keep] / p.E0, None, **kw)
     if allres and "master" in allres:
         m = allres["master"]
-        lo = min(float(np.min(p.sigma / p.sigma_c)) for p in ps if np.isfinite(p.sigma_c) and p.sigma_c > 0)
-        hi = max(float(np.max(p.sigma / p.sigma_c)) for p in ps if np.isfinite(p.sigma_c) and p.sigma_c > 0)
+        scaled = [p.sigma / p.sigma_c for p in ps if np.isfinite(p.sigma_c) and p.sigma_c > 0]
+        lo = min(float(np.min(x)) for x in scaled)
+        hi = max(float(np.max(x)) for x in scaled)
         plots.line(a2, lambda x: 10 ** master(x, m["beta"], m["k"]), lo, hi,
                    label=f"(1 + x^k)^(−β/k): β = {m['beta']:.2f}, k = {m['k']:.2f}")
         a2.legend(fontsize=7)

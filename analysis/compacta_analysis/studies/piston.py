@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import data, fits, plots
+from .. import fits, plots
 from .. import report as report_mod
 from ..report import Claim, Report, fmt
 from ..runs import RunSpec
@@ -109,7 +109,8 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
                     protocol={"rest_time": rt},
                 )
                 specs.append(RunSpec(run_id(m, x, seed), sc,
-                                     cost=n * (1 + 0.3 * abs(math.log10(x))) * max(1.0, math.sqrt(m)),
+                                     cost=n * (1 + 0.3 * abs(math.log10(x)))
+                                     * max(1.0, math.sqrt(m)),
                                      meta={"kind": "shock", "seed": seed, "mass": m, "sigma": x}))
     return specs
 
@@ -179,7 +180,8 @@ def rest_profile(run_dir: Path, nu_final: float, bin_width: float = BIN) -> dict
             "G": upper - lower, "layer": layer}
 
 
-def fit_width(d: np.ndarray, excess: np.ndarray, err: np.ndarray) -> tuple[float, float, float, float]:
+def fit_width(d: np.ndarray, excess: np.ndarray,
+              err: np.ndarray) -> tuple[float, float, float, float]:
     """a, a_err, λ, λ_err of excess(d) = a exp(−d/λ) (weighted by err); NaNs where it fails."""
     from scipy.optimize import curve_fit
 
@@ -353,7 +355,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 fmt(v["G"]["mean"], v["G"]["sem"]), fmt(v["dG"]["mean"], v["dG"]["sem"]),
                 _width_text(wf),
             ])
-        rep.table(["M_p/M", "at rest", "t_end (mean)", "ν", "Ẽ", "δẼ", "ν_bulk", "A (piston)", "δA (piston)",
+        rep.table(["M_p/M", "at rest", "t_end (mean)", "ν", "Ẽ", "δẼ", "ν_bulk", "A (piston)",
+                   "δA (piston)",
                    f"δA ({LAYER_WIDE:g} r)", "A (floor)", "δA (floor)", "G (upper − lower)",
                    "δG",
                    "exp. fit of the excess: a, λ [r]"], rows)

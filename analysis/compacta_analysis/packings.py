@@ -32,9 +32,10 @@ def site_occupied(i: int, j: int, levels: int, generator: int, base_block: int) 
 
 
 def rotated_fractal(levels: int, generator: int, base_block: int = 1, rows: int | None = None,
-                    radius: float = 1.0):
+                    radius: float = 1.0, first_row: int = 0):
     """Centres, radii and L_x of the 45°-rotated fractal (see the module text); rows defaults
-    to S (about half the pattern's period in y: L_y/L_x ≈ 1/2)."""
+    to S (about half the pattern's period in y: L_y/L_x ≈ 1/2); first_row = n₀, the pattern row
+    that sits on the floor (another cut of the same infinite fractal: a different packing)."""
     S = base_block * generator**levels
     rows = S if rows is None else rows
     s2 = math.sqrt(2.0) * radius
@@ -42,9 +43,10 @@ def rotated_fractal(levels: int, generator: int, base_block: int = 1, rows: int 
     occupied = set()
     for n in range(rows):
         for d in range(-S, S):  # d = i − j; one period in x is 2S values of d
-            if (n + d) % 2:
+            m = n + first_row  # the row of the pattern
+            if (m + d) % 2:
                 continue
-            i, j = (n + d) // 2, (n - d) // 2
+            i, j = (m + d) // 2, (m - d) // 2
             if site_occupied(i % S, j % S, levels, generator, base_block):
                 occupied.add((n, d))
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import fronts, plots, theory
+from .. import fits, fronts, plots, theory
 from .. import report as report_mod
 from ..report import Claim, Report, fmt
 from ..runs import RunSpec
@@ -35,37 +35,51 @@ TOL = 0.10  # relative agreement asked of the idealised theory
 
 
 def settings(quick: bool) -> dict:
+    """quick: N = 160, one seed; full: tall packings of N = 1000 and 2000 (L_y/L_x = 4), two
+    seeds each (the deviations from the theory with their seed errors at two sizes)."""
     return {
-        "count": 160 if quick else 2746,
+        "counts": [160] if quick else [1000, 2000],
         "aspect_ratio": 4.0,
         "mass_ratio": 0.1,
-        "seed": 1,
+        "seeds": [1] if quick else [1, 2],
         "stresses": [0.1, 1.0, 10.0],
-        "bins": 30 if quick else 120,
+        "bin_width": 2.6,  # [r] profile bins (30 bins for N = 160, ~74 for N = 1000)
     }
+
+
+def group_id(count: int, seed: int) -> str:
+    return f"N{count}_s{seed}"
+
+
+def bins(count: int, s: dict) -> int:
+    return max(30, int(round(common.deposit_height(count, s["aspect_ratio"]) / s["bin_width"])))
 
 
 def plan(quick: bool) -> list[RunSpec]:
     s = settings(quick)
-    packing = common.ballistic(s["count"], s["aspect_ratio"], s["seed"], s["mass_ratio"])
-    h = common.deposit_height(s["count"], s["aspect_ratio"])
     specs = []
-    for x in s["stresses"]:
-        sc = common.shock(
-            packing,
-            x,
-            40 * h,
-            output={
-                "profile_interval": 0.5 / math.sqrt(x),
-                "profile_bins": s["bins"],
-                "series_interval": 0.05 / math.sqrt(x),
-                "png": True,
-            },
-        )
-        specs.append(RunSpec(f"front_{common.sigma_id(x)}", sc, cost=s["count"] * 2,
-                             meta={"kind": "shock", "sigma": x}))
-    specs.append(RunSpec("front_vmin", common.vmin(packing, 40 * h), cost=s["count"] * 3,
-                         meta={"kind": "vmin"}))
+    for count in s["counts"]:
+        h = common.deposit_height(count, s["aspect_ratio"])
+        for seed in s["seeds"]:
+            g = group_id(count, seed)
+            packing = common.ballistic(count, s["aspect_ratio"], seed, s["mass_ratio"])
+            for x in s["stresses"]:
+                sc = common.shock(
+                    packing,
+                    x,
+                    40 * h,
+                    output={
+                        "profile_interval": 0.5 / math.sqrt(x),
+                        "profile_bins": bins(count, s),
+                        "series_interval": 0.05 / math.sqrt(x),
+                        "png": True,
+                    },
+                )
+                specs.append(RunSpec(f"front_{g}_{common.sigma_id(x)}", sc, cost=count * 2,
+                                     meta={"kind": "shock", "sigma": x, "count": count,
+                                           "seed": seed, "group": g}))
+            specs.append(RunSpec(f"front_{g}_vmin", common.vmin(packing, 40 * h), cost=count * 3,
+                                 meta={"kind": "vmin", "count": count, "seed": seed, "group": g}))
     return specs
 
 
@@ -82,151 +96,222 @@ def run(ctx: common.Context) -> dict:
     return analyse(ctx, specs)
 
 
+def measure(r, spec, nu_max, sigma0, sigma_y) -> dict:
+    """The front measurements of one shock run against Eqs. 8, 11, 13, 14, 16 (module text).
+    Without an acceleration phase the dict has no 'phase' and says why under 'error'."""
+    sigma1 = spec.meta["sigma"]
+    ser, prof = r.series(), r.profiles()
+    track = fronts.track_front(prof, ser)
+    res = {"id": spec.id, "sigma1": sigma1, "count": spec.meta.get("count"),
+           "seed": spec.meta.get("seed"), "track": track, "profiles": prof, "series": ser}
+    nu0 = fronts.bulk_solid_fraction(prof, 0)
+    E0 = nu_max / nu0 - 1.0
+    res.update(nu0=nu0, E0=E0, nu_max=nu_max)
+    try:
+        ph = fronts.acceleration_phase(track, prof)
+    except ValueError as e:
+        res["error"] = str(e)
+        return res
+    E1 = nu_max / ph.nu1 - 1.0
+    u_pred = theory.front_speed(ph.v_plateau, nu0, ph.nu1)
+    v_pred = theory.piston_velocity(E0, E1, sigma1, sigma0, nu_max)
+    # Eq. (13): slope of E_diss over the swept mass in the window.
+    lx = float(r.summary["period_x"])
+    h0 = float(track.piston_y[0])
+    win = (ser["time"] >= ph.t_start) & (ser["time"] <= ph.t_end)
+    yf = np.interp(ser["time"][win], track.times, track.height)
+    swept = theory.slab_mass(nu0, lx, h0 - yf)
+    diss = ser["dissipated_energy"][win]
+    kin = ser["kinetic_energy"][win]
+    slope_diss = float(np.polyfit(swept, diss, 1)[0]) if swept.size > 2 else math.nan
+    slope_kin = float(np.polyfit(swept, kin, 1)[0]) if swept.size > 2 else math.nan
+    eq13 = theory.dissipation_acceleration_front(1.0, ph.v_plateau, sigma0, E0, E1, nu_max)
+    # Eq. (16) at rest.
+    V_min = r.summary["particles"] * math.pi / nu_max
+    E2 = nu_max / r.nu - 1.0
+    eq16 = theory.shock_dissipation(sigma1, V_min, nu_max / r.nu0 - 1.0, E2)
+    diss_final = float(r.summary["final"]["dissipated_energy"])
+    # Deceleration: final ν in the lower half of the column against ν_1.
+    last = prof.nu.shape[0] - 1
+    nu2_lower = fronts.bulk_solid_fraction(prof, last, 0.05, 0.5)
+    E2_lower = nu_max / nu2_lower - 1.0
+    E2_pred = math.nan
+    if sigma_y is not None:
+        E2_pred, _ = theory.deceleration_front(E1, sigma1, ph.v_plateau, nu_max, sigma_y)
+    res.update(
+        lx=lx, h0=h0, phase=ph, E1=E1, u_pred=u_pred, v_pred=v_pred, slope_diss=slope_diss,
+        slope_kin=slope_kin, eq13=eq13, eq16=eq16, diss_final=diss_final, nu_final=r.nu, E2=E2,
+        nu2_lower=nu2_lower, E2_lower=E2_lower, E2_pred=E2_pred,
+        at_rest=r.at_rest, status=r.status,
+    )
+    # Relative deviations measured/predicted − 1 (the quantities the claims test).
+    res["dev"] = {
+        "eq8": ph.front_speed / u_pred - 1.0,
+        "eq11": ph.v_plateau / v_pred - 1.0,
+        "eq13": slope_diss / eq13 - 1.0,
+        "eq16": diss_final / eq16 - 1.0,
+        "eq14": (E2_lower / E2_pred - 1.0) if np.isfinite(E2_pred) and E2_pred > 0 else math.nan,
+        "nu2_minus_nu1": nu2_lower - ph.nu1,
+    }
+    return res
+
+
+EQUATIONS = [
+    ("eq8", "Front speed from mass conservation (Eq. 8)", "u = v/(1 − ν_0/ν_1)"),
+    ("eq11", "Piston velocity (Eq. 11)", "ρv² = (Ẽ_0 − Ẽ_1)(σ_1 − σ_0)/ν_max"),
+    ("eq13", "Dissipation per swept mass (Eq. 13)", "v²/2 + σ_0(Ẽ_0 − Ẽ_1)/(ρν_max)"),
+    ("eq16", "Dissipated energy of shock compaction (Eq. 16)", "σ_1 V_min (Ẽ_0 − Ẽ_2)"),
+    ("eq14", "Volume excess behind the deceleration front (Eq. 14)",
+     "Ẽ_2 from the jump condition with σ_y(Ẽ) of the quasi-static law"),
+]
+
+
+def aggregate(done: list[dict], s: dict) -> dict:
+    """Seed mean, standard deviation and standard error of each deviation, by N and σ̃."""
+    out = {}
+    for count in s["counts"]:
+        for x in s["stresses"]:
+            grp = [d for d in done if d["count"] == count and d["sigma1"] == x]
+            if not grp:
+                continue
+            cell = {"seeds": len(grp)}
+            for key in [e[0] for e in EQUATIONS] + ["nu2_minus_nu1"]:
+                m, sd, sem = fits.mean_sd_sem([d["dev"][key] for d in grp])
+                cell[key] = {"mean": m, "sd": sd, "sem": sem}
+            for key in ("nu0", "E0", "E1", "E2", "nu_final", "nu2_lower"):
+                m, sd, sem = fits.mean_sd_sem([d[key] for d in grp])
+                cell[key] = {"mean": m, "sd": sd, "sem": sem}
+            for key, attr in (("nu1", "nu1"), ("v", "v_plateau"), ("u", "front_speed")):
+                m, sd, sem = fits.mean_sd_sem([getattr(d["phase"], attr) for d in grp])
+                cell[key] = {"mean": m, "sd": sd, "sem": sem}
+            out[f"N{count}_{common.sigma_id(x)}"] = {"count": count, "sigma": x, **cell}
+    return out
+
+
+def _pct(c: dict) -> str:
+    m, e = c["mean"], c["sem"]
+    if not np.isfinite(m):
+        return "n/a"
+    if not np.isfinite(e):
+        return f"{100 * m:+.1f} %"
+    return f"{100 * m:+.1f} ± {100 * e:.1f} %"
+
+
 def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     specs = specs or plan(ctx.quick)
     s = settings(ctx.quick)
     loaded, notes = common.load(ctx, specs)
     rep = Report("Compaction fronts in shock compaction (paper Figs. 8, 10, 11)")
-    vm = loaded.get("front_vmin")
-    if vm is None:
-        rep.add("The V_min run is missing: nothing to analyse.")
-        report_mod.write(ctx.out, rep, {"study": "front", "notes": notes})
-        return {"study": "front", "notes": notes}
-    nu_max = float(vm.summary["final"].get("nu_max") or vm.nu)
-    sigma0 = _study_value(ctx.options.get("shock"), "sigma_crossover") or 0.0
+    # σ_0, the consolidation stress of the initial packing (paper Sec. 6): the shock study's
+    # crossover, else the quasi-static study's (where Ẽ leaves its plateau), else 0.
+    sigma0 = _study_value(ctx.options.get("shock"), "sigma_crossover")
+    sigma0_from = "shock study crossover"
+    if not sigma0:
+        sigma0 = _study_value(ctx.options.get("quasistatic"), "sigma_crossover")
+        sigma0_from = "quasi-static study crossover"
+    if not sigma0:
+        sigma0, sigma0_from = 0.0, "taken as 0"
     C = _study_value(ctx.options.get("quasistatic"), "consolidation_C")
     alpha = _study_value(ctx.options.get("quasistatic"), "alpha")
     sigma_y = theory.power_law_consolidation_stress(C, alpha) if C and alpha else None
 
-    results = []
+    results, nu_maxes = [], {}
     for spec in specs:
         if spec.meta["kind"] != "shock" or spec.id not in loaded:
             continue
-        r = loaded[spec.id]
-        sigma1 = spec.meta["sigma"]
-        ser, prof = r.series(), r.profiles()
-        track = fronts.track_front(prof, ser)
-        res = {"id": spec.id, "sigma1": sigma1, "track": track, "profiles": prof, "series": ser}
-        nu0 = fronts.bulk_solid_fraction(prof, 0)
-        E0 = nu_max / nu0 - 1.0
-        res.update(nu0=nu0, E0=E0)
-        try:
-            ph = fronts.acceleration_phase(track, prof)
-        except ValueError as e:
-            notes.append(f"{spec.id}: {e}")
-            results.append(res)
+        vm = loaded.get(f"front_{spec.meta['group']}_vmin")
+        if vm is None:
+            notes.append(f"{spec.id}: the V_min run of its packing is missing (left out)")
             continue
-        E1 = nu_max / ph.nu1 - 1.0
-        u_pred = theory.front_speed(ph.v_plateau, nu0, ph.nu1)
-        v_pred = theory.piston_velocity(E0, E1, sigma1, sigma0, nu_max)
-        # Eq. (13): slope of E_diss over the swept mass in the window.
-        lx = float(r.summary["period_x"])
-        h0 = float(track.piston_y[0])
-        win = (ser["time"] >= ph.t_start) & (ser["time"] <= ph.t_end)
-        yf = np.interp(ser["time"][win], track.times, track.height)
-        swept = theory.slab_mass(nu0, lx, h0 - yf)
-        diss = ser["dissipated_energy"][win]
-        kin = ser["kinetic_energy"][win]
-        slope_diss = float(np.polyfit(swept, diss, 1)[0]) if swept.size > 2 else math.nan
-        slope_kin = float(np.polyfit(swept, kin, 1)[0]) if swept.size > 2 else math.nan
-        eq13 = theory.dissipation_acceleration_front(1.0, ph.v_plateau, sigma0, E0, E1, nu_max)
-        # Eq. (16) at rest.
-        V_min = r.summary["particles"] * math.pi / nu_max
-        E2 = nu_max / r.nu - 1.0
-        eq16 = theory.shock_dissipation(sigma1, V_min, nu_max / r.nu0 - 1.0, E2)
-        diss_final = float(r.summary["final"]["dissipated_energy"])
-        # Deceleration: final ν in the lower half of the column against ν_1.
-        last = prof.nu.shape[0] - 1
-        nu2_lower = fronts.bulk_solid_fraction(prof, last, 0.05, 0.5)
-        E2_pred = math.nan
-        if sigma_y is not None:
-            E2_pred, _ = theory.deceleration_front(E1, sigma1, ph.v_plateau, nu_max, sigma_y)
-        res.update(
-            lx=lx,
-            h0=h0,
-            phase=ph,
-            E1=E1,
-            u_pred=u_pred,
-            v_pred=v_pred,
-            slope_diss=slope_diss,
-            slope_kin=slope_kin,
-            eq13=eq13,
-            eq16=eq16,
-            diss_final=diss_final,
-            nu_final=r.nu,
-            E2=E2,
-            nu2_lower=nu2_lower,
-            E2_pred=E2_pred,
-        )
+        nu_max = float(vm.summary["final"].get("nu_max") or vm.nu)
+        nu_maxes[spec.meta["group"]] = nu_max
+        res = measure(loaded[spec.id], spec, nu_max, sigma0, sigma_y)
+        if "error" in res:
+            notes.append(f"{spec.id}: {res['error']}")
         results.append(res)
+    if not results:
+        rep.add("No shock run with its V_min run: nothing to analyse.")
+        report_mod.write(ctx.out, rep, {"study": "front", "notes": notes})
+        return {"study": "front", "notes": notes}
 
-    figs = figures(ctx, results, nu_max)
+    done = [x for x in results if "phase" in x]
+    cells = aggregate(done, s)
+    # Figures: the first seed of the largest size that has results.
+    top = max(x["count"] for x in results)
+    first = min(x["seed"] for x in results if x["count"] == top)
+    figs = figures(ctx, [x for x in results if x["count"] == top and x["seed"] == first],
+                   nu_maxes[group_id(top, first)])
     rep.add(
-        f"Packing: N = {s['count']}, L_y/L_x = {s['aspect_ratio']:g}, M_p/M = {s['mass_ratio']:g}; "
-        f"ν_max = {nu_max:.4f} (V_min run); σ_0 = {sigma0:.3g} "
-        f"({'shock study crossover' if sigma0 else 'taken as 0'}); ρ = 1.",
+        f"Packings: N = {', '.join(str(c) for c in s['counts'])}, seeds {s['seeds']} each, "
+        f"L_y/L_x = {s['aspect_ratio']:g}, M_p/M = {s['mass_ratio']:g}; ν_max of each packing "
+        f"from its V_min run ({', '.join(f'{g}: {v:.4f}' for g, v in sorted(nu_maxes.items()))}); "
+        f"σ_0 = {sigma0:.3g} ({sigma0_from}); ρ = 1. "
+        + (f"Eq. 14 with the quasi-static law σ̃_y = C Ẽ^(−1/α), C = {C:.3g}, α = {alpha:.3f}. "
+           if sigma_y is not None else "") +
+        f"Profiles in bins of ≈ {s['bin_width']:g} r.",
         "",
     )
     rows = []
-    for x in results:
-        if "phase" not in x:
-            continue
+    for x in done:
         ph = x["phase"]
         rows.append([
-            f"{x['sigma1']:g}", f"{x['nu0']:.3f}", fmt(ph.nu1, ph.nu1_sd, 3),
-            fmt(ph.v_plateau, ph.v_plateau_sd), f"{x['v_pred']:.3f}",
+            f"{x['count']}", f"{x['seed']}", f"{x['sigma1']:g}", f"{x['nu0']:.3f}",
+            fmt(ph.nu1, ph.nu1_sd, 3), fmt(ph.v_plateau, ph.v_plateau_sd), f"{x['v_pred']:.3f}",
             fmt(ph.front_speed, ph.front_speed_err), f"{x['u_pred']:.3f}",
             f"{x['slope_diss']:.3f}", f"{x['slope_kin']:.3f}", f"{x['eq13']:.3f}",
             f"{x['diss_final']:.4g}", f"{x['eq16']:.4g}", f"{x['nu2_lower']:.3f}",
-            f"{x['E2']:.3f}", f"{x['E2_pred']:.3f}" if np.isfinite(x["E2_pred"]) else "n/a",
+            f"{x['E2_lower']:.3f}", f"{x['E2_pred']:.3f}" if np.isfinite(x["E2_pred"]) else "n/a",
         ])
     rep.table(
-        ["σ̃_1", "ν_0", "ν_1", "v (meas.)", "v Eq. 11", "u (meas.)", "u Eq. 8",
+        ["N", "seed", "σ̃_1", "ν_0", "ν_1", "v (meas.)", "v Eq. 11", "u (meas.)", "u Eq. 8",
          "dE_diss/dM", "dE_kin/dM", "Eq. 13", "E_diss final", "Eq. 16", "ν_2 (lower half)",
-         "Ẽ_2", "Ẽ_2 Eq. 14"],
+         "Ẽ_2 (lower half)", "Ẽ_2 Eq. 14"],
         rows,
     )
     rep.add(
         "v: median piston speed while the front crosses 20-80 % of the column; u: −dy_f/dt "
-        "there; dE/dM: slopes over the swept mass ρν_0 L_x (H_0 − y_f).",
+        "there; dE/dM: slopes over the swept mass ρν_0 L_x (H_0 − y_f); ν_2: final ν of the "
+        "lower half of the column (5-50 % of its height).",
         "",
+        "Deviations measured/predicted − 1, seed mean ± standard error, by size:",
+        "",
+    )
+    rep.table(
+        ["N", "σ̃_1", "seeds", "Eq. 8 (u)", "Eq. 11 (v)", "Eq. 13", "Eq. 16", "Eq. 14 (Ẽ_2)",
+         "ν_2 − ν_1"],
+        [[f"{c['count']}", f"{c['sigma']:g}", f"{c['seeds']}", _pct(c["eq8"]), _pct(c["eq11"]),
+          _pct(c["eq13"]), _pct(c["eq16"]), _pct(c["eq14"]),
+          fmt(c["nu2_minus_nu1"]["mean"], c["nu2_minus_nu1"]["sem"], 3)]
+         for c in cells.values()],
     )
     for name, cap in figs:
         rep.figure(name, cap)
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")
 
-    def rel(a, b):
-        return abs(a - b) / abs(b) if b else math.inf
-
-    done = [x for x in results if "phase" in x]
-    if done:
-        claims = [
-            ("Front speed from mass conservation (Eq. 8)", "u = v/(1 − ν_0/ν_1)",
-             [(x["phase"].front_speed, x["u_pred"]) for x in done]),
-            ("Piston velocity (Eq. 11)", "ρv² = (Ẽ_0 − Ẽ_1)(σ_1 − σ_0)/ν_max",
-             [(x["phase"].v_plateau, x["v_pred"]) for x in done]),
-            ("Dissipation per swept mass (Eq. 13)", "v²/2 + σ_0(Ẽ_0 − Ẽ_1)/(ρν_max)",
-             [(x["slope_diss"], x["eq13"]) for x in done]),
-            ("Dissipated energy of shock compaction (Eq. 16)", "σ_1 V_min (Ẽ_0 − Ẽ_2)",
-             [(x["diss_final"], x["eq16"]) for x in done]),
-        ]
-        for name, law, pairs in claims:
-            worst = max(rel(a, b) for a, b in pairs)
-            rep.claim(Claim(
-                name, law,
-                "; ".join(f"{a:.3g} vs {b:.3g}" for a, b in pairs) + f" (worst {100 * worst:.0f} %)",
-                "front_profiles",
-                "agrees" if worst <= TOL else "disagrees",
-                "σ̃_1 = " + ", ".join(f"{x['sigma1']:g}" for x in done)
-                + f"; tolerance {100 * TOL:.0f} %",
-            ))
-        dec = all(x["nu2_lower"] > x["phase"].nu1 for x in done)
+    # Claims at the largest size measured: the worst |deviation| over σ̃ against the tolerance.
+    big = [c for c in cells.values() if c["count"] == top]
+    for key, name, law in EQUATIONS:
+        vals = [(c["sigma"], c[key]["mean"], c[key]["sem"]) for c in big
+                if np.isfinite(c[key]["mean"])]
+        if not vals:
+            continue
+        worst = max(abs(m) for _, m, _ in vals)
+        rep.claim(Claim(
+            name, law,
+            "; ".join(f"σ̃ = {x:g}: {100 * m:+.1f}"
+                      + (f" ± {100 * e:.1f}" if np.isfinite(e) else "") + " %"
+                      for x, m, e in vals) + f" (N = {top}, worst {100 * worst:.0f} %)",
+            "front_profiles",
+            "agrees" if worst <= TOL else "disagrees",
+            f"tolerance {100 * TOL:.0f} % (the theory idealises the front as sharp)",
+        ))
+    if big:
+        dec = all(c["nu2_minus_nu1"]["mean"] > 0 for c in big)
         rep.claim(Claim(
             "Deceleration front compacts further: ν_2 > ν_1 (Sec. 7, Eq. 14)", "ν_2 > ν_1",
-            "; ".join(f"ν_1 = {x['phase'].nu1:.3f}, ν_2 = {x['nu2_lower']:.3f}" for x in done)
-            + ("; Eq. 14: Ẽ_2 = " + ", ".join(f"{x['E2_pred']:.3f} vs {x['E2']:.3f}" for x in done)
-               if sigma_y is not None else ""),
+            "; ".join(f"σ̃ = {c['sigma']:g}: ν_1 = {c['nu1']['mean']:.3f}, ν_2 = "
+                      f"{c['nu2_lower']['mean']:.3f}" for c in big) + f" (N = {top})",
             "front_spacetime",
             "agrees" if dec else "disagrees",
             "" if sigma_y is not None else "Eq. 14 needs --quasistatic DIR (the law σ_y(Ẽ))",
@@ -234,8 +319,10 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     summary = {
         "study": "front",
         "quick": ctx.quick,
-        "nu_max": nu_max,
+        "nu_max": nu_maxes,
         "sigma0": sigma0,
+        "quasistatic_law": {"C": C, "alpha": alpha} if sigma_y is not None else None,
+        "deviations": cells,
         "results": [
             {k: v for k, v in x.items() if k not in ("track", "profiles", "series", "phase")}
             | ({"phase": x["phase"].__dict__} if "phase" in x else {})

@@ -35,10 +35,11 @@ TOL = 0.10  # relative agreement asked of the idealised theory
 
 
 def settings(quick: bool) -> dict:
-    """quick: N = 160, one seed; full: tall packings of N = 1000 and 2000 (L_y/L_x = 4), two
-    seeds each (the deviations from the theory with their seed errors at two sizes)."""
+    """quick: N = 160, one seed; full: tall packings (L_y/L_x = 4) of N = 400 and 1000, two
+    seeds each (the deviations from the theory with their seed errors at two sizes; N = 2000
+    costs ~4× N = 1000, docs/studies.md)."""
     return {
-        "counts": [160] if quick else [1000, 2000],
+        "counts": [160] if quick else [400, 1000],
         "aspect_ratio": 4.0,
         "mass_ratio": 0.1,
         "seeds": [1] if quick else [1, 2],

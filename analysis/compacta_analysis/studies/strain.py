@@ -30,17 +30,21 @@ SLOW = {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE}
 def settings(quick: bool, demo: bool = False) -> dict:
     """quick: N = 60, 2 seeds; demo: the paper's system A (N = 242), 3 seeds, v = 0.1, each
     also with the shocks' faster numerics (Δt = 10⁻², ε = 10⁻³: the paired check of
-    `numerics`); full: N = 1000, 2 seeds, three speeds (the quasi-static limit) with the faster
-    numerics, which the demo's paired check found equivalent (docs/studies.md)."""
+    `numerics`); full: N = 1000, 2 seeds, v = 0.05, 0.1, 0.2 (the approach to the quasi-static
+    limit) with the faster numerics, fitted up to σ̃_y = 3, the range in which the demo's
+    paired check found them equal to the slow ones (docs/studies.md)."""
     return {
         "count": 60 if quick else (242 if demo else 1000),
         "aspect_ratio": 1.0,
         "seeds": [1, 2] if quick else ([1, 2, 3] if demo else [1, 2]),
-        "velocities": [0.1] if quick or demo else [0.025, 0.05, 0.1],
+        "velocities": [0.1] if quick or demo else [0.05, 0.1, 0.2],
         "final_solid_fraction": 0.75,
-        "max_stress": 30.0 if quick or demo else 100.0,
+        "max_stress": 30.0,
         "block": 10,  # rows of series.csv (output.series_interval each) per average
         "stress_min": 1e-2,
+        # full: the fits stop at σ̃_y = 3, the range in which the demo's paired check found
+        # the fast numerics equal to the slow ones (above, near ν ≈ 0.74, they part)
+        "stress_fit_max": math.inf if quick or demo else 3.0,
         "numerics": SLOW if quick or demo else FAST,
         # demo: the same runs again with FAST, paired by seed (ids strain_fast_…)
         "check_numerics": bool(demo and not quick),
@@ -99,9 +103,9 @@ def measure(r, spec, s) -> dict | str:
     """k, its halves and the log-log slopes (all blocks above stress_min, and above
     HIGH_STRESS) of one run; a string saying why not."""
     sy, sx, nu = blocks(r.series(), s["block"])
-    sel = sy > s["stress_min"]
+    sel = (sy > s["stress_min"]) & (sy <= s["stress_fit_max"])
     if np.count_nonzero(sel) < 4:
-        return f"{spec.id}: fewer than 4 blocks with σ̃_y > {s['stress_min']}"
+        return f"{spec.id}: fewer than 4 blocks with {s['stress_min']} < σ̃_y ≤ {s['stress_fit_max']}"
     k, kerr = fits.fit_proportional(sy[sel], sx[sel])
     # Halves of the σ̃_y range (in log) for the range uncertainty.
     mid = math.sqrt(sy[sel].min() * sy[sel].max())
@@ -156,18 +160,43 @@ def combine(results: list[dict]) -> dict:
             "runs": len(results)}
 
 
-def paired(main: list[dict], check: list[dict]) -> dict:
+def _fit_range(x: dict, lo: float, hi: float) -> dict:
+    """k and the log-log slopes of one run's blocks with lo < σ̃_y ≤ hi."""
+    sy, sx = x["sy"], x["sx"]
+    sel = (sy > lo) & (sy <= hi)
+    pos = sel & (sx > 0)
+    hpos = pos & (sy > HIGH_STRESS)
+    out = {"k": fits.fit_proportional(sy[sel], sx[sel])[0] if np.count_nonzero(sel) >= 2
+           else math.nan}
+    out["loglog_slope"] = (fits.fit_power_law(sy[pos], sx[pos]).exponent
+                           if np.count_nonzero(pos) >= 3 else math.nan)
+    out["loglog_slope_high"] = (fits.fit_power_law(sy[hpos], sx[hpos]).exponent
+                                if np.count_nonzero(hpos) >= 3 else math.nan)
+    return out
+
+
+def paired(main: list[dict], check: list[dict], stress_min: float) -> dict:
     """Fast − slow numerics, paired by (speed, seed): mean ± standard error of the differences
-    of k and of the log-log slope, against the seed-to-seed standard deviation."""
+    of k and of the log-log slopes, each pair fitted on its common range of σ̃_y (up to the
+    lower of the two runs' highest block), against the seed-to-seed standard deviation; the
+    final ν and σ̃_y (the end of the run) as they are."""
     by = {(x["velocity"], x["seed"]): x for x in main}
     pairs = [(by[(c["velocity"], c["seed"])], c) for c in check if (c["velocity"], c["seed"]) in by]
     out = {"pairs": len(pairs)}
-    for key in ("k", "loglog_slope", "loglog_slope_high", "final_nu"):
+    tops = [min(float(m["sy"].max()), float(c["sy"].max())) for m, c in pairs]
+    fm = [_fit_range(m, stress_min, t) for (m, _), t in zip(pairs, tops)]
+    fc = [_fit_range(c, stress_min, t) for (_, c), t in zip(pairs, tops)]
+    out["common_top_sigma_y"] = tops
+    for key in ("k", "loglog_slope", "loglog_slope_high"):
+        d, dsd, dsem = fits.mean_sd_sem([c[key] - m[key] for m, c in zip(fm, fc)])
+        _, ssd, _ = fits.mean_sd_sem([m[key] for m in fm])
+        out[key] = {"diff": d, "diff_sd": dsd, "diff_sem": dsem, "seed_sd": ssd,
+                    "main": [m[key] for m in fm], "fast": [c[key] for c in fc]}
+    for key in ("final_nu", "final_sigma_y"):
         d, dsd, dsem = fits.mean_sd_sem([c[key] - m[key] for m, c in pairs])
         _, ssd, _ = fits.mean_sd_sem([m[key] for m, _ in pairs])
-        out[key] = {"diff": d, "diff_sd": dsd, "diff_sem": dsem, "seed_sd": ssd}
-    ts = [m["wall_time_s"] / c["wall_time_s"] for m, c in pairs if c["wall_time_s"] > 0]
-    out["speedup"] = float(np.mean(ts)) if ts else math.nan
+        out[key] = {"diff": d, "diff_sd": dsd, "diff_sem": dsem, "seed_sd": ssd,
+                    "main": [m[key] for m, _ in pairs], "fast": [c[key] for _, c in pairs]}
     return out
 
 
@@ -222,8 +251,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         f"N = {s['count']}, L_y/L_x = {s['aspect_ratio']:g}, piston speeds "
         f"{', '.join(f'{v:g}' for v in s['velocities'])}, seeds {s['seeds']}; until ν = "
         f"{s['final_solid_fraction']} or σ̃_y = {s['max_stress']:g}; Δt = {num['time_step']:g}, "
-        f"ε = {num['tolerance']:g}. Fit on block means ({s['block']} rows) with σ̃_y > "
-        f"{s['stress_min']:g}.",
+        f"ε = {num['tolerance']:g}. Fit on block means ({s['block']} rows) with "
+        f"{s['stress_min']:g} < σ̃_y ≤ {s['stress_fit_max']:g}.",
         "",
         f"σ̃_x/σ̃_y = k = {fmt(k, k_err)} (seeds ± {tot['seed_err']:.2g}, range halves ± "
         f"{tot['range_err']:.2g}); log-log slope of σ̃_x against σ̃_y = {fmt(slope, slope_sem)}; "
@@ -248,16 +277,19 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     )
     check_summary = None
     if check:
-        check_summary = paired(results, check)
+        check_summary = paired(results, check, s["stress_min"])
         rep.add(
             f"Numerics check: the runs strain_fast_* repeat the main runs with Δt = "
             f"{FAST['time_step']:g}, ε = {FAST['tolerance']:g} (main: Δt = {num['time_step']:g}, "
             f"ε = {num['tolerance']:g}); fast − main, paired by seed "
-            f"({check_summary['pairs']} pairs; mean ± s.e., seed sd of the main runs):", "")
-        rep.table(["quantity", "fast − main", "seed sd"],
-                  [[q, fmt(c["diff"], c["diff_sem"]), f"{c['seed_sd']:.3g}"]
+            f"({check_summary['pairs']} pairs; mean ± s.e., seed sd of the main runs); k and "
+            f"the slopes on each pair's common σ̃_y range (σ̃_y ≤ "
+            + ", ".join(f"{t:.2g}" for t in check_summary["common_top_sigma_y"]) + "):", "")
+        rep.table(["quantity", "main", "fast", "fast − main", "seed sd"],
+                  [[q, ", ".join(f"{v:.3g}" for v in c["main"]),
+                    ", ".join(f"{v:.3g}" for v in c["fast"]),
+                    fmt(c["diff"], c["diff_sem"]), f"{c['seed_sd']:.3g}"]
                    for q, c in check_summary.items() if isinstance(c, dict)])
-        rep.add(f"CPU time main/fast: {check_summary['speedup']:.2f}×.", "")
     for name, cap in figs:
         rep.figure(name, cap)
     if notes:

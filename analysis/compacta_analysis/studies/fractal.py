@@ -336,7 +336,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     )
     rep.table(["packing", "ν_0", "z_0", "ν_max", "Ẽ_0", "stable up to σ̃_s",
                "collapse σ̃_coll (bracket)", "max local slope",
-               f"Ẽ at the top σ̃", "CPU s"], rows)
+               f"Ẽ at the top σ̃", "wall s"], rows)
     rep.figure("fractal_fig13", "Volume excess against σ̃ (left) and against 1/σ̃ as in the "
                "paper's Fig. 13 (right); dotted: initial Ẽ_0 of each packing.")
     summary = {"study": "fractal", "quick": ctx.quick, "curves": curves, "notes": notes,

@@ -266,7 +266,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                     fmt(c["slope_high"], c["slope_high_sem"])] for v, c in by_speed.items()])
     rep.table(
         ["run", "k", "k (lower half)", "k (upper half)", "log-log slope",
-         f"slope above σ̃_y = {HIGH_STRESS:g}", "final ν", "final σ̃_y", "CPU s"],
+         f"slope above σ̃_y = {HIGH_STRESS:g}", "final ν", "final σ̃_y", "wall s"],
         [
             [x["id"], fmt(x["k"], x["k_err"]), f"{x['k_low_half']:.3f}", f"{x['k_high_half']:.3f}",
              fmt(x["loglog_slope"], x["loglog_slope_err"]),

@@ -436,11 +436,15 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 "the piston with normal forces only).", "")
         summary["aligned_fractal_compacted"] = moved
     lattice_runs = {k: r for k, r in loaded.items() if not r.spec.meta.get("packing", "").startswith("ballistic")}
-    b = [r.summary.get("final", {}).get("piston_balance") for r in lattice_runs.values()]
+    # The mean over the last rest window (the instantaneous value jitters with ε in the
+    # statically indeterminate lattice: 0.07 at the last step against 1.00 on the window seen).
+    b = [(r.summary.get("final", {}).get("rest_window") or {}).get("piston_balance",
+         r.summary.get("final", {}).get("piston_balance")) for r in lattice_runs.values()]
     b = [float(x) for x in b if x is not None]
     if b:
-        rep.add(f"Final piston stress over applied stress of the fractal runs (no balance criterion, "
-                f"the solver at its cap in the intact lattice): {min(b):.2f} … {max(b):.2f}.", "")
+        rep.add(f"Piston stress over applied stress of the fractal runs, mean over the last rest "
+                f"window (no balance criterion, the solver at its cap in the intact lattice): "
+                f"{min(b):.2f} … {max(b):.2f}.", "")
         summary["fractal_piston_balance"] = [min(b), max(b)]
     if notes:
         rep.add("Notes:", "", *[f"- {n}" for n in notes], "")

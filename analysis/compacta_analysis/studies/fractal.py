@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import fits, packings as packing_files, plots, scenario_toml
 from .. import report as report_mod
-from ..report import Claim, Report
+from ..report import Claim, Report, fmt
 from ..runs import RunSpec
 from . import common
 

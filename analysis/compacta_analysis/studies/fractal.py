@@ -344,7 +344,11 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                "ballistic_crossover_width_decades": widths}
     if frac and balls:
         top = float(frac["sigma"].max())
-        ss_b = float(np.nanmean([stability_stress(b) for b in balls]))
+        # A deposit already below 0.9 Ẽ_0 at its lowest stress: that stress bounds σ̃_s from above.
+        ss_bs = [stability_stress(b) for b in balls]
+        b_bound = any(not np.isfinite(x) for x in ss_bs)
+        ss_b = float(np.mean([x if np.isfinite(x) else float(b["sigma"].min())
+                              for x, b in zip(ss_bs, balls)]))
         ss_f = [stability_stress(f) for f in fracs]
         sl_f = max_local_slope(frac)
         sl_b = float(np.nanmean([max_local_slope(b) for b in balls]))
@@ -355,7 +359,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         rep.claim(Claim("Fractal stable to much higher stress (Sec. 9)",
                         "σ̃_s(fractal) ≫ σ̃_s(ballistic)",
                         f"σ̃_s = {', '.join(f'{x:.3g}' for x in ss_f)}{bound} (45° fractal cuts) "
-                        f"vs {ss_b:.3g} (ballistic, mean of {len(balls)})",
+                        f"vs {'< ' if b_bound else ''}{ss_b:.3g} (ballistic, mean of {len(balls)})",
                         "fractal_fig13",
                         "agrees" if min(ss_f) > 3 * ss_b else "disagrees",
                         "≫ taken as > 3×"))

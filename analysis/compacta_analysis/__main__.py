@@ -27,7 +27,8 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="shock: the paper's smallest system (N = 242), 3 seeds, σ̃ = 10⁻⁴…10³ at 2 per "
         "decade (make demo; ~10 minutes on 2 cores); quasistatic: N = 242, 2 seeds, 17 levels "
-        "10⁻⁴…10^1.5 (~3 CPU-minutes); strain: N = 242, 3 seeds, v = 0.1",
+        "10⁻⁴…10^1.5 (~3 CPU-minutes); strain: N = 242, 3 seeds, v = 0.1, each also with the "
+        "shocks' numerics (Δt = 10⁻², ε = 10⁻³: the paired check)",
     )
     st.add_argument(
         "--jobs", type=int, default=None, help="runs at a time (default: os.cpu_count())"

@@ -218,7 +218,7 @@ def compare_after_collapse(fracs, balls) -> list[dict]:
     """Ẽ of the collapsed fractals against the ballistic curve at the fractals' stresses above
     their collapse: means over packings, the ballistic mean interpolated linearly in log σ̃;
     the error of the difference from the pooled single-packing scatter (ballistic seeds and
-    fractal cuts) sd √(1/n_b + 1/n_f)."""
+    fractal cuts) sd √(1/n_b + 1/n_f), only with at least two ballistic seeds."""
     out = []
     bs = [b for b in balls]
     if not bs or not fracs:
@@ -234,7 +234,10 @@ def compare_after_collapse(fracs, balls) -> list[dict]:
             continue
         dev = [v - np.mean(fe) for v in fe] + [v - np.mean(be) for v in be]
         dof = len(fe) + len(be) - 2
-        sd = math.sqrt(sum(d * d for d in dev) / dof) if dof > 0 else math.nan
+        # The scatter must include the deposits' own: with one deposit only the fractal cuts
+        # would set it (seen: two collapsed cuts end within 6·10⁻⁵ of each other), so no error.
+        sd = (math.sqrt(sum(d * d for d in dev) / dof) if dof > 0 and len(be) >= 2
+              else math.nan)
         err = sd * math.sqrt(1 / len(fe) + 1 / len(be)) if np.isfinite(sd) else math.nan
         diff = float(np.mean(fe) - np.mean(be))
         out.append({"sigma": x, "E_fractal": float(np.mean(fe)), "n_fractal": len(fe),

@@ -30,11 +30,11 @@ const char* keep(std::string s) {
   return store.back().c_str();
 }
 
-std::string range_text(double lo, double hi) {
+std::string range_text(double lo, double hi, bool lo_open = false) {
   if (lo == -settings_detail::kInf && hi == settings_detail::kInf) return "";
   if (lo == 0.0 && hi == 0.0) return "";  // not a number
   std::ostringstream o;
-  o << ", range [" << lo << ", ";
+  o << ", range " << (lo_open ? "(" : "[") << lo << ", ";
   if (hi == settings_detail::kInf) {
     o << "inf";
   } else {
@@ -55,7 +55,7 @@ void bind_fields(py::class_<S>& cls, const Tuple& fields, const std::string& key
             [&] {
               const std::string def = py::repr(py::cast(defaults.*(f.member)));
               std::string doc = std::string(f.help) + " [" + f.unit + "], default " + def +
-                                range_text(f.lo, f.hi) + ".";
+                                range_text(f.lo, f.hi, f.lo_open) + ".";
               using T = std::remove_cvref_t<decltype(defaults.*(f.member))>;
               if (f.scenario) {
                 doc += " A scenario's default is " + std::string(py::repr(py::cast(*f.scenario))) +
@@ -73,16 +73,18 @@ void bind_fields(py::class_<S>& cls, const Tuple& fields, const std::string& key
                 // Numbers outside the field's range are refused, as the scenario keys do.
                 const auto member = f.member;
                 const double lo = f.lo, hi = f.hi;
+                const bool lo_open = f.lo_open;
                 const std::string name = f.name;
                 cls.def_property(
                     f.name, [member](const S& s) { return s.*member; },
-                    [member, lo, hi, name](S& s, T v) {
+                    [member, lo, hi, lo_open, name](S& s, T v) {
                       const auto x = static_cast<double>(v);
-                      if (!(lo == 0.0 && hi == 0.0) && !(x >= lo && x <= hi)) {
+                      if (!(lo == 0.0 && hi == 0.0) &&
+                          (!(x >= lo && x <= hi) || (lo_open && x == lo))) {
+                        const std::string range = range_text(lo, hi, lo_open);
                         throw py::value_error(name + " = " + std::string(py::repr(py::cast(v))) +
                                               " out of the" +
-                                              range_text(lo, hi).substr(std::min<std::size_t>(
-                                                  1, range_text(lo, hi).size())));
+                                              range.substr(std::min<std::size_t>(1, range.size())));
                       }
                       s.*member = v;
                     },
@@ -111,6 +113,7 @@ void append_rows(py::list& rows, const char* owner, const Tuple& fields) {
               d["type"] = py::type::of(d["default"]).attr("__name__");
               d["range"] = (f.lo == 0.0 && f.hi == 0.0) ? py::object(py::none())
                                                         : py::object(py::make_tuple(f.lo, f.hi));
+              d["range_open_below"] = f.lo_open;
               d["help"] = f.help;
               d["key"] = f.key;
               d["note"] = f.note;

@@ -149,13 +149,14 @@ std::vector<std::pair<std::string, E>> options_of() {
 struct FieldText {
   std::string help;
   double lo = 0.0, hi = 0.0;
+  bool lo_open = false;
 };
 template <class Tuple>
 FieldText field_text(const Tuple& fields, std::string_view name) {
   FieldText t;
   std::apply(
       [&](const auto&... f) {
-        ((name == f.name ? (t = FieldText{f.help, f.lo, f.hi}, 0) : 0), ...);
+        ((name == f.name ? (t = FieldText{f.help, f.lo, f.hi, f.lo_open}, 0) : 0), ...);
       },
       fields);
   return t;
@@ -184,9 +185,11 @@ void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F 
                           ? "neck strength F_c (> 0: also the unit of sigma~ = sigma r / F_c)"
                           : "neck strength F_c (0: no cohesion)",
                       [=](Scenario& s) -> double& { return ref(s).cohesion_force; }));
+  const auto range = field_text(material_fields, "cohesion_range");
   keys.push_back(real(
-      prefix + ".cohesion_range", "length", "gap d_c at which a neck breaks",
-      [=](Scenario& s) -> double& { return ref(s).cohesion_range; }, 0.0, kInf, true));
+      prefix + ".cohesion_range", "length", range.help,
+      [=](Scenario& s) -> double& { return ref(s).cohesion_range; }, range.lo, range.hi,
+      range.lo_open));
 }
 
 std::vector<ScenarioKey> make_keys() {
@@ -294,9 +297,10 @@ std::vector<ScenarioKey> make_keys() {
   k.push_back(real("protocol.rest_time", "time",
                    "at rest: converged steps and every criterion above hold this long",
                    [](Scenario& s) -> double& { return s.protocol.rest_time; }));
+  const auto dt = field_text(world_fields, "time_step");
   k.push_back(real(
       "solver.time_step", "time", "time step dt (within [1e-9, 10] sqrt(rho r^3 / F_c))",
-      [](Scenario& s) -> double& { return s.time_step; }, 0.0, 1e3, true));
+      [](Scenario& s) -> double& { return s.time_step; }, dt.lo, dt.hi, dt.lo_open));
   k.push_back(real(
       "solver.tolerance", "1", "NLGS stops when sum|dR|/sum|R| < tolerance (>= 1e-15)",
       [](Scenario& s) -> double& { return s.solver.tolerance; }, 1e-15, 1.0));

@@ -75,7 +75,8 @@ void describe(std::string& out, const char* owner, const Tuple& fields, bool mat
                      text_of(defaults.*(f.member)) + "  [" + type_of<T>() +
                      (std::string(f.unit) == "-" ? "" : std::string(", ") + f.unit);
               if (!(f.lo == 0.0 && f.hi == 0.0)) {
-                out += ", range [" + number(f.lo) + ", " + number(f.hi) + "]";
+                out += std::string(", range ") + (f.lo_open ? "(" : "[") + number(f.lo) + ", " +
+                       number(f.hi) + "]";
               }
               out += "]\n      " + std::string(f.help) + "\n      scenario: ";
               if (!*f.key) {

@@ -38,6 +38,7 @@ struct SettingsField {
   const char* note = "";
   std::optional<T> scenario = std::nullopt;
   const char* why = "";
+  bool lo_open = false;  // the range is (lo, hi]: lo itself is refused
 };
 
 // The engine's default of a field: the value in a default-constructed struct.
@@ -142,7 +143,7 @@ inline constexpr auto material_fields = std::make_tuple(
         "cohesive powder, the force unit F_c = 1; a bare World has no cohesion"},
     SettingsField<Material, double>{"cohesion_range", &Material::cohesion_range, "length",
                                     "gap d_c at which a neck breaks", 0.0, settings_detail::kInf,
-                                    "cohesion_range"},
+                                    "cohesion_range", "", std::nullopt, "", true},
     SettingsField<Material, RollingLaw>{
         "rolling_law", &Material::rolling_law, "-",
         "normal force of the rolling threshold: load (R_n + F_c) or neck (min(R_n + F_c, F_c) "
@@ -209,9 +210,9 @@ inline constexpr auto solver_fields = std::make_tuple(
 
 inline constexpr auto world_fields = std::make_tuple(
     SettingsField<WorldSettings, double>{
-        "time_step", &WorldSettings::time_step, "time", "time step dt of implicit Euler", 0.0,
-        settings_detail::kInf, "solver.time_step", "", 1e-2,
-        "with the scenario's tolerance, the nu of dt = 5e-3 (docs/performance.md)"},
+        "time_step", &WorldSettings::time_step, "time", "time step dt of implicit Euler", 0.0, 1e3,
+        "solver.time_step", "", 1e-2,
+        "with the scenario's tolerance, the nu of dt = 5e-3 (docs/performance.md)", true},
     SettingsField<WorldSettings, Vec2>{
         "gravity", &WorldSettings::gravity, "length/time^2",
         "gravitational acceleration g, any direction (none by default)", 0, 0, "gravity",

@@ -219,6 +219,56 @@ void expect_defaults(const Scenario& s, const Tuple& fields, bool material) {
       fields);
 }
 
+// For every number with a scenario key: the key accepts the list's range and refuses what lies
+// outside it, the lower bound itself where the list marks it open (lo_open): the range is
+// defined once, in the list, for the keys as for the Python properties.
+template <class Tuple>
+void expect_ranges(const Tuple& fields, bool material) {
+  std::apply(
+      [&](const auto&... f) {
+        (
+            [&] {
+              using T = std::remove_cvref_t<decltype(engine_default(f))>;
+              if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+                if (!*f.key || (f.lo == 0.0 && f.hi == 0.0)) return;
+                const std::string path = material ? std::string("particles.") + f.key : f.key;
+                SCOPED_TRACE(path);
+                const ScenarioKey* k = find_key(path);
+                ASSERT_NE(k, nullptr);
+                const auto accepts = [&](double x) {
+                  Scenario sc;
+                  if constexpr (std::is_floating_point_v<T>) {
+                    return k->read(sc, toml::value<double>(x)).empty();
+                  } else {
+                    return k->read(sc, toml::value<std::int64_t>(static_cast<std::int64_t>(x)))
+                        .empty();
+                  }
+                };
+                const double step = std::is_floating_point_v<T> ? 1e-6 : 1.0;
+                // The one exception: a scenario's box is always periodic, so box.period_x
+                // refuses L_x = 0, which for a bare World means "no period" (its default).
+                const bool periodic_box = path == "box.period_x";
+                if (std::isfinite(f.lo)) {
+                  EXPECT_EQ(accepts(f.lo), !f.lo_open && !periodic_box) << "lower bound " << f.lo;
+                  EXPECT_FALSE(accepts(f.lo - step * std::max(1.0, std::abs(f.lo))));
+                }
+                if (std::isfinite(f.hi) && f.hi < 9e15) {
+                  EXPECT_TRUE(accepts(f.hi)) << "upper bound " << f.hi;
+                  EXPECT_FALSE(accepts(f.hi + step * std::max(1.0, std::abs(f.hi))));
+                }
+              }
+            }(),
+            ...);
+      },
+      fields);
+}
+
+TEST(SettingsFields, EveryNumericKeyAcceptsExactlyTheListsRange) {
+  expect_ranges(material_fields, true);
+  expect_ranges(solver_fields, false);
+  expect_ranges(world_fields, false);
+}
+
 TEST(SettingsFields, EveryKeysDefaultIsTheListsScenarioDefault) {
   expect_defaults(Scenario{}, material_fields, true);
   expect_defaults(Scenario{}, solver_fields, false);

@@ -7,22 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "periodic.hpp"
 #include "rng.hpp"
 
 namespace compacta {
 namespace {
-
-// An x difference reduced to the minimum image, in [−L/2, L/2] (exact: IEEE remainder).
-double min_image(double dx, double period) {
-  return std::remainder(dx, period);
-}
-
-// x wrapped into [0, L) for |x| < 2L.
-double wrap(double x, double period) {
-  if (x < 0.0) x += period;
-  if (x >= period) x -= period;
-  return x < period ? x : 0.0;
-}
 
 // The distinct columns among c − 1, c, c + 1 of a periodic row of n columns (n ≥ 1).
 int neighbour_columns(int c, int n, int (&out)[3]) {

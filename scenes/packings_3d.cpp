@@ -6,20 +6,11 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "periodic.hpp"
 #include "rng.hpp"
 
 namespace compacta {
 namespace {
-
-double min_image(double d, double period) {
-  return std::remainder(d, period);
-}
-
-double wrap(double x, double period) {
-  if (x < 0.0) x += period;
-  if (x >= period) x -= period;
-  return x < period ? x : 0.0;
-}
 
 // A periodic grid of columns of width ≥ `reach` in x and z: a sphere within `reach` of a vertical
 // line lies in the line's column or one of its eight neighbours.

@@ -15,10 +15,6 @@ const Material& pair_material(const Bodies& bodies, std::uint32_t i, std::uint32
 
 namespace {
 
-bool cohesive(const Material& m) {
-  return m.cohesion_force > 0.0;
-}
-
 // Frame, gap and Delassus block of a candidate pair at the start of the step (PHYSICS.md §3).
 void build_row(const CandidatePair& c, const Bodies& bodies, double period_x, ContactRow& row,
                ContactInfo& info) {
@@ -66,133 +62,57 @@ void finish_row(const Material& m, bool neck, double dt, ContactRow& row, Contac
   row.roll_arm = m.rolling_law == RollingLaw::neck ? -arm : arm;
 }
 
-bool before(std::uint32_t ai, std::uint32_t aj, std::uint32_t bi, std::uint32_t bj) {
-  return ai != bi ? ai < bi : aj < bj;
-}
-
 }  // namespace
 
 NeckEvents ContactSet::update(std::span<const CandidatePair> candidates, const Bodies& bodies,
                               const WorldSettings& settings) {
-  // In place, without a second copy of the rows. Both lists are sorted by (i, j).
-  // Pass 1, front to back: keep only the old rows whose pair is still a candidate (the write
-  // index never passes the read index); a dropped pair's neck breaks.
-  NeckEvents events;
-  std::size_t kept = 0;
-  {
-    std::size_t k = 0;
-    for (std::size_t o = 0; o < rows_.size(); ++o) {
-      const ContactRow& r = rows_[o];
-      while (k < candidates.size() && before(candidates[k].i, candidates[k].j, r.i, r.j)) ++k;
-      if (k < candidates.size() && candidates[k].i == r.i && candidates[k].j == r.j) {
-        if (kept != o) {
-          rows_[kept] = rows_[o];
-          info_[kept] = info_[o];
-        }
-        ++kept;
-      } else if (info_[o].neck) {
-        ++events.broken;
-      }
-    }
-  }
-  // Pass 2, back to front: every kept row is a candidate, so the slot written (k) is never
-  // before the kept row still to be read (o − 1 ≤ k).
-  rows_.resize(candidates.size());
-  info_.resize(candidates.size());
   const double dt = settings.time_step;
   const double period_x = settings.periodic_x ? settings.period_x : 0.0;
-  std::size_t o = kept;
-  for (std::size_t k = candidates.size(); k-- > 0;) {
-    const CandidatePair& c = candidates[k];
-    const bool persists = o > 0 && rows_[o - 1].i == c.i && rows_[o - 1].j == c.j;
-    ContactRow row{};
-    ContactInfo info{};
-    bool old_neck = false;
-    if (persists) {
-      --o;
-      const ContactRow& old = rows_[o];
-      row.state = old.state;
-      row.pn = old.pn;
-      row.pt = old.pt;
-      row.pr = old.pr;
-      old_neck = info_[o].neck;
-    }
-    build_row(c, bodies, period_x, row, info);
-    const Material& m = pair_material(bodies, c.i, c.j, settings);
-    const bool in_range = info.gap < m.cohesion_range;
-    bool neck = false;
-    if (cohesive(m)) {
-      if (settings.neck_formation == NeckFormation::within_range) {
-        neck = in_range;
-      } else {
-        neck = persists && old_neck && in_range;
-      }
-    }
-    if (old_neck && !neck) ++events.broken;
-    if (!old_neck && neck) ++events.formed;
-    finish_row(m, neck, dt, row, info);
-    rows_[k] = row;
-    info_[k] = info;
-  }
-  return events;
+  return merge_candidates(
+      rows_, info_, candidates, settings.neck_formation,
+      [](const ContactRow& old, ContactRow& row) {
+        row.state = old.state;
+        row.pn = old.pn;
+        row.pt = old.pt;
+        row.pr = old.pr;
+      },
+      [&](const CandidatePair& c, ContactRow& row, ContactInfo& info) {
+        build_row(c, bodies, period_x, row, info);
+      },
+      [&](const CandidatePair& c) -> const Material& {
+        return pair_material(bodies, c.i, c.j, settings);
+      },
+      [dt](const Material& m, bool neck, ContactRow& row, ContactInfo& info) {
+        finish_row(m, neck, dt, row, info);
+      });
 }
 
 void ContactSet::insert(std::span<const CandidatePair> added, const Bodies& bodies,
                         const WorldSettings& settings) {
-  if (added.empty()) return;
   const double dt = settings.time_step;
   const double period_x = settings.periodic_x ? settings.period_x : 0.0;
-  // Merge from the back, in place.
-  std::size_t old = rows_.size();
-  std::size_t a = added.size();
-  rows_.resize(old + a);
-  info_.resize(old + a);
-  for (std::size_t k = old + a; k-- > 0;) {
-    const bool take_added = a > 0 && (old == 0 || before(rows_[old - 1].i, rows_[old - 1].j,
-                                                         added[a - 1].i, added[a - 1].j));
-    if (!take_added) {
-      --old;
-      if (k != old) {
-        rows_[k] = rows_[old];
-        info_[k] = info_[old];
-      }
-      continue;
-    }
-    --a;
-    const CandidatePair& c = added[a];
-    ContactRow& row = rows_[k];
-    ContactInfo& info = info_[k];
-    row = ContactRow{};
-    info = ContactInfo{};
-    build_row(c, bodies, period_x, row, info);
-    finish_row(pair_material(bodies, c.i, c.j, settings), false, dt, row, info);
-  }
+  insert_pairs(
+      rows_, info_, added,
+      [&](const CandidatePair& c, ContactRow& row, ContactInfo& info) {
+        build_row(c, bodies, period_x, row, info);
+      },
+      [&](const CandidatePair& c) -> const Material& {
+        return pair_material(bodies, c.i, c.j, settings);
+      },
+      [dt](const Material& m, bool neck, ContactRow& row, ContactInfo& info) {
+        finish_row(m, neck, dt, row, info);
+      });
 }
 
 void ContactSet::gather_near(std::span<const CandidatePair> pairs, const Bodies& bodies,
                              NearRows& near) const {
-  near.ring.assign(bodies.size(), 0);
-  for (const auto& c : pairs) near.ring[c.i] = near.ring[c.j] = 1;
-  const auto passes_on = [&bodies](std::uint32_t b) {
-    const BodyMass& m = bodies.mass[b];
-    return m.inv_mass.x != 0.0 || m.inv_mass.y != 0.0 || m.inv_inertia != 0.0;
-  };
-  for (std::uint8_t ring = 1; ring <= 2; ++ring) {
-    const auto next = static_cast<std::uint8_t>(ring + 1);
-    for (const auto& r : rows_) {
-      if (near.ring[r.i] == ring && passes_on(r.i) && near.ring[r.j] == 0) near.ring[r.j] = next;
-      if (near.ring[r.j] == ring && passes_on(r.j) && near.ring[r.i] == 0) near.ring[r.i] = next;
-    }
-  }
-  near.index.clear();
-  near.rows.clear();
-  for (std::uint32_t k = 0; k < rows_.size(); ++k) {
-    const std::uint8_t a = near.ring[rows_[k].i], b = near.ring[rows_[k].j];
-    if ((a != 0 && a <= 2) || (b != 0 && b <= 2)) {
-      near.index.push_back(k);
-      near.rows.push_back(rows_[k]);
-    }
-  }
+  gather_near_rows(
+      rows(), pairs, bodies.size(),
+      [&bodies](std::uint32_t b) {
+        const BodyMass& m = bodies.mass[b];
+        return m.inv_mass.x != 0.0 || m.inv_mass.y != 0.0 || m.inv_inertia != 0.0;
+      },
+      near);
 }
 
 void ContactSet::scatter_near(const NearRows& near) {

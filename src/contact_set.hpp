@@ -12,6 +12,7 @@
 
 #include "bodies.hpp"
 #include "contact_law.hpp"
+#include "contact_rows.hpp"
 #include "neighbour_search.hpp"
 #include "settings.hpp"
 
@@ -33,24 +34,7 @@ struct ContactRow {
   std::uint8_t state = kOpen;
 };
 
-// Cold per-contact bookkeeping, parallel to the rows (16 bytes). The forces of the last solved
-// step are the row's impulses divided by Δt (R_n = P_n/Δt, R_t, T_r likewise).
-struct ContactInfo {
-  double gap = 0.0;   // h at the start of the step [length]
-  bool neck = false;  // a cohesive neck joins the pair
-};
-
-// The rows within two rows of some pairs (ContactSet::gather_near), gathered for a solve.
-struct NearRows {
-  std::vector<std::uint8_t> ring;    // per body: 1 a body of the pairs, 2 and 3 the next rings
-  std::vector<std::uint32_t> index;  // of each gathered row in ContactSet::rows()
-  std::vector<ContactRow> rows;      // the gathered rows: the problem to solve
-};
-
-struct NeckEvents {
-  std::uint64_t formed = 0;
-  std::uint64_t broken = 0;
-};
+using NearRows = BasicNearRows<ContactRow>;
 
 class ContactSet {
  public:

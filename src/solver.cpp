@@ -15,4 +15,8 @@ SolveStats solve(SolverContext& ctx) {
   return solve_sequential(ctx);
 }
 
+SolveStats solve(SolverContext3& ctx) {
+  return solve_sequential(ctx);
+}
+
 }  // namespace compacta

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "bodies.hpp"
+#include "bodies_3d.hpp"
+#include "contact_row_3d.hpp"
 #include "contact_set.hpp"
 #include "rng.hpp"
 #include "settings.hpp"
@@ -33,20 +35,28 @@ struct SolveStats {
   int restarts = 0;     // Anderson restarts (an extrapolation rejected); mprgp: frozen solves
 };
 
-// Everything a solver variant reads and writes, passed explicitly (no globals).
-struct SolverContext {
-  std::span<ContactRow> rows;
-  std::span<BodyVelocity> velocity;
-  std::span<const BodyMass> mass;
-  std::span<const BodyPose> pose;  // read by the load-following order only
+// Everything a solver variant reads and writes, passed explicitly (no globals); one for each
+// dimension (SolverContext: disks, SolverContext3: spheres).
+template <class ContactRowT, class VelocityT, class MassT, class PoseT>
+struct BasicSolverContext {
+  using Row = ContactRowT;
+  std::span<ContactRowT> rows;
+  std::span<VelocityT> velocity;
+  std::span<const MassT> mass;
+  std::span<const PoseT> pose;  // read by the load-following order only
   const SolverSettings& settings;
   Rng& rng;
 };
+using SolverContext = BasicSolverContext<ContactRow, BodyVelocity, BodyMass, BodyPose>;
+using SolverContext3 = BasicSolverContext<ContactRow3, BodyVelocity3, BodyMass3, BodyPose3>;
 
 // One signature for every solver variant, so they can be compared on the same scenes.
 using SolveFunction = SolveStats (*)(SolverContext&);
 
 // The solver that SolverSettings::method and ::acceleration name.
 SolveStats solve(SolverContext& ctx);
+// In 3D: the sequential sweep in every SweepOrder, without acceleration (World3 refuses the
+// others, docs/physics.md §7b).
+SolveStats solve(SolverContext3& ctx);
 
 }  // namespace compacta

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "solver_sweep.hpp"
@@ -12,8 +13,8 @@ namespace {
 
 // The height of a row for the load-following order: its bodies' mean y, or the disk's alone
 // when the other body is a wall or the piston (radius 0 in BodyMass).
-double row_height(const ContactRow& r, std::span<const BodyPose> pose,
-                  std::span<const BodyMass> mass) {
+template <class Row, class Pose, class Mass>
+double row_height(const Row& r, std::span<const Pose> pose, std::span<const Mass> mass) {
   const bool wi = mass[r.i].radius == 0.0, wj = mass[r.j].radius == 0.0;
   if (wi && !wj) return pose[r.j].x.y;
   if (wj && !wi) return pose[r.i].x.y;
@@ -22,17 +23,24 @@ double row_height(const ContactRow& r, std::span<const BodyPose> pose,
 
 // Kept from solve to solve by the thread that steps the World (no allocation in steady state);
 // rebuilt from the rows on every call.
+template <class Packed>
 struct SequentialScratch {
   std::vector<std::uint32_t> source;  // index in ctx.rows of each packed row
   std::vector<double> key;
-  std::vector<SolverRow> rows;
+  std::vector<Packed> rows;
   std::vector<std::uint8_t> states;
   std::vector<std::uint32_t> order;  // visiting order of the packed rows (random and fixed)
 };
 
-class SequentialSweep final : public Sweep {
+// The packed row of a dimension's contact row (SolverRow, SolverRow3).
+template <class Context>
+using PackedRow = decltype(pack_row(std::declval<const typename Context::Row&>()));
+
+template <class Context>
+class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
  public:
-  SequentialSweep(SolverContext& ctx, SequentialScratch& scratch)
+  using Packed = PackedRow<Context>;
+  SequentialSweep(Context& ctx, SequentialScratch<Packed>& scratch)
       : ctx_(ctx),
         source_(scratch.source),
         key_(scratch.key),
@@ -47,7 +55,7 @@ class SequentialSweep final : public Sweep {
       // Sorted by jittered height, highest first: a forward sweep runs from the piston down.
       key_.resize(m);
       double mean_radius = 0.0, count = 0.0;
-      for (const ContactRow& r : ctx.rows) {
+      for (const auto& r : ctx.rows) {
         for (const std::uint32_t b : {r.i, r.j}) {
           if (ctx.mass[b].radius > 0.0) {
             mean_radius += ctx.mass[b].radius;
@@ -75,12 +83,12 @@ class SequentialSweep final : public Sweep {
 
   SweepSums sweep(bool sums, double negligible) override {
     const SolverSettings& s = ctx_.settings;
-    BodyVelocity* vel = ctx_.velocity.data();
-    const BodyMass* mass = ctx_.mass.data();
+    auto* vel = ctx_.velocity.data();
+    const auto* mass = ctx_.mass.data();
     SweepSums out;
     const auto m = static_cast<std::uint32_t>(rows_.size());
     const auto visit = [&](std::uint32_t p) {
-      const FrozenBounds* f = frozen.empty() ? nullptr : &frozen[p];
+      const FrozenBounds* f = this->frozen.empty() ? nullptr : &this->frozen[p];
       if (sums) {
         update_row<true, true>(rows_[p], states_[p], vel, mass, negligible, out, f);
       } else {
@@ -108,38 +116,45 @@ class SequentialSweep final : public Sweep {
     return out;
   }
 
-  std::span<SolverRow> rows() override { return rows_; }
+  std::span<Packed> rows() override { return rows_; }
   std::span<std::uint8_t> states() override { return states_; }
 
   void scatter() {
     for (std::size_t p = 0; p < rows_.size(); ++p) {
-      ContactRow& r = ctx_.rows[source_[p]];
-      r.pn = rows_[p].pn;
-      r.pt = rows_[p].pt;
-      r.pr = rows_[p].pr;
+      auto& r = ctx_.rows[source_[p]];
+      unpack_row(rows_[p], r);
       r.state = states_[p];
     }
   }
 
  private:
-  SolverContext& ctx_;
+  Context& ctx_;
   std::vector<std::uint32_t>& source_;
   std::vector<double>& key_;
-  std::vector<SolverRow>& rows_;
+  std::vector<Packed>& rows_;
   std::vector<std::uint8_t>& states_;
   std::vector<std::uint32_t>& order_;
   bool forward_ = true;
 };
 
-}  // namespace
-
-SolveStats solve_sequential(SolverContext& ctx) {
+template <class Context>
+SolveStats solve_sequential_any(Context& ctx) {
   if (ctx.rows.empty()) return {};
-  thread_local SequentialScratch scratch;
-  SequentialSweep sweep(ctx, scratch);
+  thread_local SequentialScratch<PackedRow<Context>> scratch;
+  SequentialSweep<Context> sweep(ctx, scratch);
   const SolveStats stats = iterate(sweep, ctx);
   sweep.scatter();
   return stats;
+}
+
+}  // namespace
+
+SolveStats solve_sequential(SolverContext& ctx) {
+  return solve_sequential_any(ctx);
+}
+
+SolveStats solve_sequential(SolverContext3& ctx) {
+  return solve_sequential_any(ctx);
 }
 
 }  // namespace compacta

@@ -8,5 +8,6 @@
 namespace compacta {
 
 SolveStats solve_sequential(SolverContext& ctx);
+SolveStats solve_sequential(SolverContext3& ctx);
 
 }  // namespace compacta

@@ -21,12 +21,41 @@ void freeze_bounds(std::span<const SolverRow> packed, std::vector<FrozenBounds>&
   }
 }
 
-void finish(SolveStats& stats, Sweep& sweep, SolverContext& ctx) {
+template <class SweepT, class Context>
+void finish(SolveStats& stats, SweepT& sweep, Context& ctx) {
   if (ctx.settings.law_residual) {
     const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
     stats.law_residual_max = r.max;
     stats.law_residual_mean = r.mean;
   }
+}
+
+// Plain Gauss–Seidel, either dimension: sweeps until the stopping rule (M11) holds or the cap.
+template <class SweepT, class Context>
+SolveStats iterate_plain(SweepT& sweep, Context& ctx) {
+  const SolverSettings& s = ctx.settings;
+  SolveStats stats;
+  stats.converged = false;
+  const double rows = static_cast<double>(sweep.rows().size());
+  double negligible = 0.0;  // every state change counts in the first sweep
+  while (stats.sweeps < s.max_sweeps) {
+    // The sums of sweep k serve the test after it (k ≥ min_sweeps) and ε Σ|P|/M in sweep k + 1.
+    const bool sums_needed = stats.sweeps + 2 >= s.min_sweeps;
+    const SweepSums sums = sweep.sweep(sums_needed, negligible);
+    ++stats.sweeps;
+    if (!sums_needed) continue;
+    const double scale = sums.scale();
+    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
+    negligible = s.tolerance * scale / rows;
+    if (sweep_converged(sums, stats.sweeps, s, [&] {
+          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+        })) {
+      stats.converged = true;
+      break;
+    }
+  }
+  finish(stats, sweep, ctx);
+  return stats;
 }
 
 // SolverAcceleration::mprgp: plain sweeps under the live law, tested by the stopping rule; when
@@ -69,8 +98,13 @@ SolveStats iterate_mprgp(Sweep& sweep, SolverContext& ctx) {
 
 }  // namespace
 
+SolveStats iterate(Sweep3& sweep, SolverContext3& ctx) {
+  return iterate_plain(sweep, ctx);
+}
+
 SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
+  if (s.acceleration == SolverAcceleration::none) return iterate_plain(sweep, ctx);
   if (s.acceleration == SolverAcceleration::mprgp) return iterate_mprgp(sweep, ctx);
   SolveStats stats;
   stats.converged = false;

@@ -1,6 +1,7 @@
 # The engine library. Files by stage of the time step (step.cpp is the step):
 #   integrate        free velocities (stage 1) and positions (stage 6)
 #   neighbour_search candidate pairs (stage 2)
+#   integrate_3d, neighbour_search_3d  the same two stages in 3D (spheres, planes; issue 14)
 #   contact_set      persistent contacts, frames, necks, Delassus blocks, warm start (3, 4, 7)
 #   contact_law      the local projection of one contact
 #   solver           stage 5: the contact problem; solver_kernel the one row update and stopping
@@ -12,7 +13,9 @@ add_library(compacta_engine
   bodies.cpp
   contact_set.cpp
   integrate.cpp
+  integrate_3d.cpp
   neighbour_search.cpp
+  neighbour_search_3d.cpp
   solver.cpp
   solver_anderson.cpp
   solver_mprgp.cpp

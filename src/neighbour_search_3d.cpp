@@ -63,6 +63,8 @@ void NeighbourSearch3::find(const Bodies3& bodies, const NeighbourSearch3Setting
   nx_ = ny_ = nz_ = 0;
   periodic_x_ = s.box.x;
   periodic_z_ = s.box.z;
+  period_x_ = s.box.period_x;
+  period_z_ = s.box.period_z;
   const bool per_pair = s.time_step > 0.0;
   const auto& spheres = bodies.spheres;
   const auto n = static_cast<std::uint32_t>(spheres.size());

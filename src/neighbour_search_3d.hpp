@@ -48,7 +48,7 @@ class NeighbourSearch3 {
 
   // After find(), while the positions are unchanged: calls f(b) for every sphere b (a body index)
   // whose cell lies within `radius` of the point x in each axis (a superset of the spheres whose
-  // centre is within `radius`; periodic cells each once).
+  // centre is within `radius`, through the periodic seams too; periodic cells each once).
   template <class F>
   void for_each_near(Vec3 x, double radius, F&& f) const;
 
@@ -61,6 +61,7 @@ class NeighbourSearch3 {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   Vec3 width_{1.0, 1.0, 1.0}, origin_{};
   bool periodic_x_ = false, periodic_z_ = false;
+  double period_x_ = 0.0, period_z_ = 0.0;
 };
 
 namespace neighbour_search_3d_detail {
@@ -102,6 +103,9 @@ template <class F>
 void NeighbourSearch3::for_each_near(Vec3 x, double radius, F&& f) const {
   namespace d = neighbour_search_3d_detail;
   if (nx_ == 0 || ny_ == 0 || nz_ == 0) return;
+  // On a periodic axis a point outside [0, L) is looked up at its image inside.
+  if (periodic_x_) x.x -= period_x_ * std::floor(x.x / period_x_);
+  if (periodic_z_) x.z -= period_z_ * std::floor(x.z / period_z_);
   const int cx = d::clamp_cell(x.x, origin_.x, width_.x, nx_);
   const int cy = d::clamp_cell(x.y, origin_.y, width_.y, ny_);
   const int cz = d::clamp_cell(x.z, origin_.z, width_.z, nz_);

@@ -12,6 +12,7 @@
 add_library(compacta_engine
   bodies.cpp
   contact_set.cpp
+  contact_set_3d.cpp
   integrate.cpp
   integrate_3d.cpp
   neighbour_search.cpp
@@ -26,6 +27,7 @@ add_library(compacta_engine
   state_io.cpp
   step.cpp
   world.cpp
+  world_3d.cpp
 )
 target_include_directories(compacta_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Threads of the strip sweep (thread_team.cpp).

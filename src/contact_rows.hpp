@@ -132,6 +132,18 @@ void insert_pairs(std::vector<Row>& rows, std::vector<ContactInfo>& info,
   }
 }
 
+// Gives a neck to every row k without one for which form(k) holds; returns how many formed.
+template <class Row, class Form>
+std::uint64_t form_necks_where(std::span<Row> rows, std::vector<ContactInfo>& info, Form&& form) {
+  std::uint64_t formed = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (info[k].neck || !form(k)) continue;
+    info[k].neck = true;
+    ++formed;
+  }
+  return formed;
+}
+
 // The rows within two rows of some pairs (ContactSet::gather_near), gathered for a solve.
 template <class Row>
 struct BasicNearRows {

@@ -62,12 +62,28 @@ void finish_row(const Material& m, bool neck, double dt, ContactRow& row, Contac
   row.roll_arm = m.rolling_law == RollingLaw::neck ? -arm : arm;
 }
 
+// The dimension's half of a row for the shared bookkeeping (contact_rows.hpp): its frame, its
+// material and its law.
+struct RowMaker {
+  const Bodies& bodies;
+  const WorldSettings& settings;
+  double period_x;
+  void operator()(const CandidatePair& c, ContactRow& row, ContactInfo& info) const {
+    build_row(c, bodies, period_x, row, info);
+  }
+  const Material& operator()(const CandidatePair& c) const {
+    return pair_material(bodies, c.i, c.j, settings);
+  }
+  void operator()(const Material& m, bool neck, ContactRow& row, ContactInfo& info) const {
+    finish_row(m, neck, settings.time_step, row, info);
+  }
+};
+
 }  // namespace
 
 NeckEvents ContactSet::update(std::span<const CandidatePair> candidates, const Bodies& bodies,
                               const WorldSettings& settings) {
-  const double dt = settings.time_step;
-  const double period_x = settings.periodic_x ? settings.period_x : 0.0;
+  const RowMaker make{bodies, settings, settings.periodic_x ? settings.period_x : 0.0};
   return merge_candidates(
       rows_, info_, candidates, settings.neck_formation,
       [](const ContactRow& old, ContactRow& row) {
@@ -76,32 +92,13 @@ NeckEvents ContactSet::update(std::span<const CandidatePair> candidates, const B
         row.pt = old.pt;
         row.pr = old.pr;
       },
-      [&](const CandidatePair& c, ContactRow& row, ContactInfo& info) {
-        build_row(c, bodies, period_x, row, info);
-      },
-      [&](const CandidatePair& c) -> const Material& {
-        return pair_material(bodies, c.i, c.j, settings);
-      },
-      [dt](const Material& m, bool neck, ContactRow& row, ContactInfo& info) {
-        finish_row(m, neck, dt, row, info);
-      });
+      make, make, make);
 }
 
 void ContactSet::insert(std::span<const CandidatePair> added, const Bodies& bodies,
                         const WorldSettings& settings) {
-  const double dt = settings.time_step;
-  const double period_x = settings.periodic_x ? settings.period_x : 0.0;
-  insert_pairs(
-      rows_, info_, added,
-      [&](const CandidatePair& c, ContactRow& row, ContactInfo& info) {
-        build_row(c, bodies, period_x, row, info);
-      },
-      [&](const CandidatePair& c) -> const Material& {
-        return pair_material(bodies, c.i, c.j, settings);
-      },
-      [dt](const Material& m, bool neck, ContactRow& row, ContactInfo& info) {
-        finish_row(m, neck, dt, row, info);
-      });
+  const RowMaker make{bodies, settings, settings.periodic_x ? settings.period_x : 0.0};
+  insert_pairs(rows_, info_, added, make, make, make);
 }
 
 void ContactSet::gather_near(std::span<const CandidatePair> pairs, const Bodies& bodies,
@@ -223,26 +220,18 @@ void ContactSet::store_forces(double /*dt*/) {}
 
 std::uint64_t ContactSet::form_necks_on_contact(const Bodies& bodies,
                                                 const WorldSettings& settings) {
-  std::uint64_t formed = 0;
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    if (info_[k].neck || !(rows_[k].state & kClosed) || rows_[k].pn <= 0.0) continue;
-    if (!cohesive(pair_material(bodies, rows_[k].i, rows_[k].j, settings))) continue;
-    info_[k].neck = true;
-    ++formed;
-  }
-  return formed;
+  return form_necks_where(rows(), info_, [&](std::size_t k) {
+    return rows_[k].state & kClosed && rows_[k].pn > 0.0 &&
+           cohesive(pair_material(bodies, rows_[k].i, rows_[k].j, settings));
+  });
 }
 
 std::uint64_t ContactSet::form_necks_within(double max_gap, const Bodies& bodies,
                                             const WorldSettings& settings) {
-  std::uint64_t formed = 0;
-  for (std::size_t k = 0; k < rows_.size(); ++k) {
-    if (info_[k].neck || info_[k].gap >= max_gap) continue;
-    if (!cohesive(pair_material(bodies, rows_[k].i, rows_[k].j, settings))) continue;
-    info_[k].neck = true;
-    ++formed;
-  }
-  return formed;
+  return form_necks_where(rows(), info_, [&](std::size_t k) {
+    return info_[k].gap < max_gap &&
+           cohesive(pair_material(bodies, rows_[k].i, rows_[k].j, settings));
+  });
 }
 
 }  // namespace compacta

@@ -7,11 +7,6 @@ namespace compacta {
 
 namespace {
 
-// Component-wise product: the per-axis inverse mass applied to a force.
-constexpr Vec3 hadamard(Vec3 a, Vec3 b) {
-  return {a.x * b.x, a.y * b.y, a.z * b.z};
-}
-
 // The external force on body b besides the contacts: its applied force and its weight [force].
 Vec3 external_force(const BodyInfo3& info, const WorldSettings& settings) {
   Vec3 force = info.force;

@@ -90,10 +90,6 @@ inline LocalSolution3 local_solution(const SolverRow3& c, const BodyVelocity3& b
   return s;
 }
 
-inline Vec3 hadamard(Vec3 a, Vec3 b) {
-  return {a.x * b.x, a.y * b.y, a.z * b.z};
-}
-
 // Applies the impulse change d of row c: P_n n + P_t on j at its contact point −r_j n, the
 // torques P_r + P_o n on j; the opposite on i at +r_i n.
 template <bool WriteI>

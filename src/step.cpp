@@ -1,30 +1,52 @@
-// The time step, one named call per stage (PHYSICS.md §2–5).
+// The time step, one named call per stage (PHYSICS.md §2–5), for both dimensions: World (disks)
+// and World3 (spheres) give the stages, this is their order.
 #include <algorithm>
 
 #include "integrate.hpp"
+#include "integrate_3d.hpp"
 #include "world.hpp"
+#include "world_3d.hpp"
 
 namespace compacta {
 
+struct StepStages {
+  template <class W>
+  static StepStats step(W& w);
+};
+
 StepStats World::step() {
+  return StepStages::step(*this);
+}
+
+StepStats World3::step() {
+  return StepStages::step(*this);
+}
+
+template <class W>
+StepStats StepStages::step(W& w) {
+  auto& bodies = w.bodies_;
+  auto& settings = w.settings_;
+  auto& contacts = w.contacts_;
+  auto& added = w.added_;
+  auto& run = w.run_;
   StepStats s;
-  StageClock clock(profile_);
+  StageClock clock(w.profile_);
   // 1. Free velocities: v_free = v + Δt M⁻¹ F_ext.
-  integrate_external_forces(bodies_, settings_);
+  integrate_external_forces(bodies, settings);
   clock.lap(&StepProfile::integrate);
   // 2. Candidate pairs within their per-pair alert distance (M3): the lower bound, plus what the
   //    pair's approach at the start of the step and the allowed velocity changes close in Δt.
-  s.alert = base_alert_distance();
-  find_contacts_per_pair(s.alert);
+  s.alert = w.base_alert_distance();
+  w.find_contacts_per_pair(s.alert);
   clock.lap(&StepProfile::search);
   // 3. Persistent contacts: frames frozen at the start of the step, gaps, necks, Delassus blocks.
-  const NeckEvents broken = contacts_.update(candidates_, bodies_, settings_);
+  const NeckEvents broken = w.update_contacts();
   clock.lap(&StepProfile::contacts);
   // 4. Warm start: the previous step's impulses of persisting pairs.
-  warm_start();
+  w.warm_start();
   clock.lap(&StepProfile::warm_start);
   // 5. Nonlinear Gauss–Seidel on the predicted-gap contact law.
-  SolveStats solve = solve_contacts();
+  SolveStats solve = w.solve_contacts();
   clock.lap(&StepProfile::solve);
   // 5b. A pair left without a row is exact as long as the solved velocities keep it open
   //     (h' ≥ 0 with zero force, M2). That holds for every pair whose bodies changed velocity by
@@ -36,17 +58,17 @@ StepStats World::step() {
   //     solve had converged, one more solve over all rows makes (M11) cover the added rows.
   StepProfile::Resolve resolve;
   for (int round = 0; round < 64; ++round) {
-    contacts_.find_closing_pairs(search_, bodies_, free_velocity_, extension_, settings_, added_);
-    if (added_.empty()) break;
-    contacts_.insert(added_, bodies_, settings_);
-    const int sweeps = solve_around(added_).sweeps;
+    w.find_closing_pairs();
+    if (added.empty()) break;
+    w.insert_added();
+    const int sweeps = w.solve_around(added).sweeps;
     solve.sweeps += sweeps;
     resolve.sweeps += sweeps;
-    resolve.added += static_cast<std::uint32_t>(added_.size());
+    resolve.added += static_cast<std::uint32_t>(added.size());
     ++resolve.rounds;
   }
   if (resolve.rounds > 0 && solve.converged) {
-    const SolveStats check = solve_contacts();
+    const SolveStats check = w.solve_contacts();
     solve.sweeps += check.sweeps;
     resolve.sweeps += check.sweeps;
     resolve.full_solve = true;
@@ -55,39 +77,39 @@ StepStats World::step() {
     solve.law_residual_max = check.law_residual_max;
     solve.law_residual_mean = check.law_residual_mean;
   }
-  if (profile_ != nullptr) profile_->last_resolve = resolve;
+  if (w.profile_ != nullptr) w.profile_->last_resolve = resolve;
   clock.lap(&StepProfile::resolve);
   // 6. Positions with the end-of-step velocities.
-  integrate_positions(bodies_, settings_);
+  w.move_bodies();
   clock.lap(&StepProfile::integrate);
   // 7. Forces for output and the next warm start; necks of pairs that touched.
-  store_forces();
+  w.store_forces();
   std::uint64_t formed = broken.formed;
-  if (settings_.neck_formation == NeckFormation::on_contact) {
-    formed += contacts_.form_necks_on_contact(bodies_, settings_);
+  if (settings.neck_formation == NeckFormation::on_contact) {
+    formed += contacts.form_necks_on_contact(bodies, settings);
   }
   clock.lap(&StepProfile::store);
 
-  time_ += settings_.time_step;
+  w.time_ += settings.time_step;
   s.sweeps = solve.sweeps;
   s.residual = solve.residual;
   s.converged = solve.converged;
   s.law_residual_max = solve.law_residual_max;
   s.law_residual_mean = solve.law_residual_mean;
-  s.contacts = static_cast<std::uint32_t>(contacts_.size());
-  for (const auto& r : contacts_.rows()) s.closed += (r.state & kClosed) ? 1u : 0u;
+  s.contacts = static_cast<std::uint32_t>(contacts.size());
+  for (const auto& r : contacts.rows()) s.closed += (r.state & kClosed) ? 1u : 0u;
   s.necks_formed = formed;
   s.necks_broken = broken.broken;
-  ++run_.steps;
-  run_.steps_at_cap += solve.converged ? 0 : 1;
-  run_.sweeps += static_cast<std::uint64_t>(solve.sweeps);
-  run_.max_sweeps_in_a_step = std::max(run_.max_sweeps_in_a_step, solve.sweeps);
-  run_.max_residual = std::max(run_.max_residual, solve.residual);
-  run_.max_law_residual = std::max(run_.max_law_residual, solve.law_residual_max);
-  run_.sum_law_residual_mean += solve.law_residual_mean;
-  run_.necks_formed += formed;
-  run_.necks_broken += broken.broken;
-  last_ = s;
+  ++run.steps;
+  run.steps_at_cap += solve.converged ? 0 : 1;
+  run.sweeps += static_cast<std::uint64_t>(solve.sweeps);
+  run.max_sweeps_in_a_step = std::max(run.max_sweeps_in_a_step, solve.sweeps);
+  run.max_residual = std::max(run.max_residual, solve.residual);
+  run.max_law_residual = std::max(run.max_law_residual, solve.law_residual_max);
+  run.sum_law_residual_mean += solve.law_residual_mean;
+  run.necks_formed += formed;
+  run.necks_broken += broken.broken;
+  w.last_ = s;
   return s;
 }
 

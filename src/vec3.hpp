@@ -56,6 +56,10 @@ constexpr Vec3 cross(Vec3 a, Vec3 b) {
 inline double norm(Vec3 a) {
   return std::sqrt(dot(a, a));
 }
+// Component-wise product: the per-axis inverse mass applied to a force.
+constexpr Vec3 hadamard(Vec3 a, Vec3 b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 // The part of a in the plane normal to the unit vector n.
 constexpr Vec3 tangential_part(Vec3 a, Vec3 n) {
   return a - dot(a, n) * n;

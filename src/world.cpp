@@ -6,33 +6,12 @@
 #include <stdexcept>
 
 #include "integrate.hpp"
+#include "world_checks.hpp"
 
 namespace compacta {
 
-namespace {
-
-void require(bool ok, const char* what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-void validate(const Material& m) {
-  require(m.friction >= 0 && m.rolling_friction >= 0 && m.torsion_friction >= 0,
-          "friction coefficients must be >= 0");
-  require(m.cohesion_force >= 0, "cohesion force F_c must be >= 0");
-  require(m.cohesion_range > 0, "cohesion range d_c must be > 0");
-  require(m.rolling_law == RollingLaw::load || m.rolling_law == RollingLaw::neck,
-          "unknown rolling law");
-}
-
-}  // namespace
-
 World::World(const WorldSettings& settings) : settings_(settings), rng_(settings.solver.seed) {
-  require(settings.time_step > 0, "time step must be > 0");
-  require(!settings.periodic_x || settings.period_x > 0, "periodic L_x must be > 0");
-  require(settings.alert_distance >= 0, "alert distance must be >= 0");
-  require(settings.solver.tolerance > 0, "solver tolerance must be > 0");
-  require(settings.solver.max_sweeps >= 1, "max_sweeps must be >= 1");
-  validate(settings.particle_material);
+  validate(settings);
 }
 
 BodyId World::add_disk(const DiskDef& d) {
@@ -150,6 +129,22 @@ SolveStats World::solve_around(std::span<const CandidatePair> added) {
   const SolveStats stats = solve(ctx);
   contacts_.scatter_near(near_);
   return stats;
+}
+
+NeckEvents World::update_contacts() {
+  return contacts_.update(candidates_, bodies_, settings_);
+}
+
+void World::find_closing_pairs() {
+  contacts_.find_closing_pairs(search_, bodies_, free_velocity_, extension_, settings_, added_);
+}
+
+void World::insert_added() {
+  contacts_.insert(added_, bodies_, settings_);
+}
+
+void World::move_bodies() {
+  integrate_positions(bodies_, settings_);
 }
 
 void World::warm_start() {

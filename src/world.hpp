@@ -118,6 +118,7 @@ class World {
   void read_state(std::istream& in);
 
  private:
+  friend struct StepStages;            // step.cpp: the step, shared with World3
   double alert_distance() const;       // global alert, 4 v_max Δt included (form_necks)
   double base_alert_distance() const;  // max(alert_distance, 2 d_c): every pair below it
   void find_contacts(double alert);
@@ -127,6 +128,11 @@ class World {
   SolveStats solve_around(std::span<const CandidatePair> added);
   void warm_start();
   void store_forces();
+  // The stages of step() that name the dimension's own data (step.cpp).
+  NeckEvents update_contacts();
+  void find_closing_pairs();  // into added_
+  void insert_added();
+  void move_bodies();
 
   WorldSettings settings_;
   Bodies bodies_;

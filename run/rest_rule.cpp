@@ -17,7 +17,7 @@ RestBounds rest_bounds(const Scenario& s, double load) {
   // Relative to the larger of the load and the cohesive stress F_c/r: the solver's tolerance is
   // relative to the total impulse, which below σ̃ ~ 1 the necks' forces dominate (measured at
   // ε = 1e-4: piston-stress jitter ±0.008 F_c/r at σ̃ = 0.03, ±0.03 at σ̃ = 1).
-  b.stress_floor = s.particles.cohesion_force / s.packing.radius;
+  b.stress_floor = sigma_of(s, 1.0);  // F_c/r^(d−1)
   b.stress_tolerance = p.rest_stress_tolerance;
   b.check_balance = p.kind != ProtocolKind::strain;
   b.require_converged = p.rest_converged;

@@ -1,5 +1,7 @@
 #include "run_folder.hpp"
 
+#include <cstdio>
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -37,6 +39,27 @@ bool holds_no_run(const fs::path& dir) {
     const std::string name = e.path().filename().string();
     if (name == kLockFile) continue;
     if (e.is_regular_file() && name.ends_with(".tmp")) continue;
+    return false;
+  }
+  return true;
+}
+
+bool open_fresh_folder(const std::filesystem::path& dir, FolderLock& lock) {
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir)) {
+    std::fprintf(stderr, "%s: --out names a file, not a folder\n", dir.c_str());
+    return false;
+  }
+  std::filesystem::create_directories(dir);
+  std::string why;
+  if (!lock.acquire(dir, why)) {
+    std::fprintf(stderr, "%s: %s\n", dir.c_str(), why.c_str());
+    return false;
+  }
+  if (!holds_no_run(dir)) {
+    std::fprintf(stderr,
+                 "%s: output folder exists and is not empty; choose another --out or continue "
+                 "it with --resume\n",
+                 dir.c_str());
     return false;
   }
   return true;

@@ -29,4 +29,8 @@ class FolderLock {
 // and temporary files of interrupted atomic writes (*.tmp).
 bool holds_no_run(const std::filesystem::path& dir);
 
+// Makes the folder of a fresh run and takes its lock: false, with the reason on stderr, when
+// `dir` is a file, is locked by another process or already holds a run.
+bool open_fresh_folder(const std::filesystem::path& dir, FolderLock& lock);
+
 }  // namespace compacta

@@ -21,6 +21,7 @@
 #include "protocol.hpp"
 #include "run_folder.hpp"
 #include "run_state.hpp"
+#include "runner_3d.hpp"
 #include "scenario_io.hpp"
 #include "setup_check.hpp"
 #include "summary.hpp"
@@ -98,23 +99,7 @@ int Run::start_fresh() {
     return kRunBadInput;
   }
   packing_ = std::move(packing);
-  if (fs::exists(dir_) && !fs::is_directory(dir_)) {
-    std::fprintf(stderr, "%s: --out names a file, not a folder\n", dir_.c_str());
-    return kRunBadInput;
-  }
-  fs::create_directories(dir_);
-  std::string why;
-  if (!lock_.acquire(dir_, why)) {
-    std::fprintf(stderr, "%s: %s\n", dir_.c_str(), why.c_str());
-    return kRunBadInput;
-  }
-  if (!holds_no_run(dir_)) {
-    std::fprintf(stderr,
-                 "%s: output folder exists and is not empty; choose another --out or continue "
-                 "it with --resume\n",
-                 dir_.c_str());
-    return kRunBadInput;
-  }
+  if (!open_fresh_folder(dir_, lock_)) return kRunBadInput;
   if (s_.packing.kind == PackingKind::file) {
     // The resolved scenario names the packing by its absolute path, so that it reads back
     // from the run folder (--resume) as from anywhere else.
@@ -178,6 +163,11 @@ int Run::resume() {
     return kRunBadInput;
   }
   s_ = read_scenario(scenario.string());
+  if (s_.dimension == 3) {
+    std::fprintf(stderr, "%s: a 3D run cannot resume yet (no 3D checkpoints); start it again\n",
+                 dir_.c_str());
+    return kRunBadInput;
+  }
   if (!fs::exists(dir_ / "checkpoint.bin")) {
     // Stopped before its first checkpoint (while the initial outputs were written): nothing
     // of the run is lost, it starts again from its resolved scenario, to the same bits.
@@ -363,6 +353,7 @@ void Run::write_summary(const char* status) const {
 }  // namespace
 
 int run_scenario(const Scenario& scenario, const RunOptions& options) {
+  if (scenario.dimension == 3) return run_scenario_3d(scenario, options);
   Run run(scenario, options);
   return run.start_fresh();
 }

@@ -95,6 +95,9 @@ struct AnalysisSpec {
 
 struct Scenario {
   std::uint64_t seed = 1;  // seed of the packing and of the solver's sweep order
+  // 2: disks (World); 3: spheres (World3, issue 14): L_z = L_x, densities per volume, σ̃ = σ r²/F_c
+  // (run/runner_3d.cpp; what 3D runs do not do yet is listed in docs/formats.md).
+  int dimension = 2;
   PackingSpec packing{};
   // μ = 0.3, F_c = 1, rolling resistance the neck's bending strength (M8b) with μ_r = 1, chosen
   // by the rolling study (issue 10, docs/studies.md "The rolling law and μ_r"): the scenario
@@ -123,16 +126,19 @@ struct Scenario {
   std::map<std::string, int> key_lines;  // line of each key set in the file (not a key)
 };
 
-// The scenario's stress unit (paper Eq. 3, d = 2): σ̃ = σ r/F_c, with r = packing.radius and
-// F_c = particles.cohesion_force. Every σ ↔ σ̃ of run/ goes through these three.
+// The scenario's stress unit (paper Eq. 3): σ̃ = σ r^(d−1)/F_c, with r = packing.radius and
+// F_c = particles.cohesion_force: σ r/F_c for disks, σ r²/F_c for spheres. Every σ ↔ σ̃ of run/
+// goes through these three.
 inline double stress_scale(const Scenario& s) {
-  return s.packing.radius / s.particles.cohesion_force;  // r/F_c [length/force]
+  const double r = s.packing.radius;
+  return (s.dimension == 3 ? r * r : r) / s.particles.cohesion_force;  // r^(d−1)/F_c
 }
 inline double sigma_tilde_of(const Scenario& s, double sigma) {
   return sigma * stress_scale(s);
 }
 inline double sigma_of(const Scenario& s, double sigma_tilde) {
-  return sigma_tilde * s.particles.cohesion_force / s.packing.radius;
+  const double r = s.packing.radius;
+  return sigma_tilde * s.particles.cohesion_force / (s.dimension == 3 ? r * r : r);
 }
 
 }  // namespace compacta

@@ -175,6 +175,10 @@ void material_keys(std::vector<ScenarioKey>& keys, const std::string& prefix, F 
       "rolling friction coefficient mu_r (threshold mu_r rbar times the normal force of "
       "rolling_law)",
       [=](Scenario& s) -> double& { return ref(s).rolling_friction; }, 0.0, 1e4));
+  const auto torsion = field_text(material_fields, "torsion_friction");
+  keys.push_back(real(
+      prefix + ".torsion_friction", "1", torsion.help,
+      [=](Scenario& s) -> double& { return ref(s).torsion_friction; }, torsion.lo, torsion.hi));
   keys.push_back(choice<RollingLaw>(
       prefix + ".rolling_law",
       "normal force of the rolling threshold: load mu_r rbar (R_n + F_c), neck mu_r rbar "
@@ -197,6 +201,10 @@ std::vector<ScenarioKey> make_keys() {
   k.push_back(integer<std::uint64_t>(
       "seed", "-", "seed of the packing and of the sweep order",
       [](Scenario& s) -> std::uint64_t& { return s.seed; }, 0, 9.0e15));
+  k.push_back(integer<int>(
+      "dimension", "1",
+      "2: disks; 3: spheres, periodic in x and z with L_z = L_x, sigma~ = sigma r^2/F_c",
+      [](Scenario& s) -> int& { return s.dimension; }, 2, 3));
   k.push_back(choice<PackingKind>("packing.kind", "initial packing",
                                   [](Scenario& s) -> PackingKind& { return s.packing.kind; },
                                   {{"ballistic", PackingKind::ballistic},

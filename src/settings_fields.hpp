@@ -133,9 +133,11 @@ inline constexpr auto material_fields = std::make_tuple(
         "rolling_friction", &Material::rolling_friction, "1",
         "rolling friction coefficient mu_r: |T_r| <= mu_r rbar (R_n + F_c) (law load)", 0.0, 1e4,
         "rolling_friction", "", 1.0, "chosen by the rolling study (issue 10, docs/studies.md)"},
-    SettingsField<Material, double>{"torsion_friction", &Material::torsion_friction, "1",
-                                    "torsion friction coefficient mu_o (3D only)", 0.0, 1e4, "",
-                                    "no key: the 2D engine has no torsion"},
+    SettingsField<Material, double>{
+        "torsion_friction", &Material::torsion_friction, "1",
+        "torsion friction coefficient mu_o: |T_o| <= mu_o rbar (R_n + F_c) (3D only; ignored in "
+        "2D)",
+        0.0, 1e4, "torsion_friction"},
     SettingsField<Material, double>{
         "cohesion_force", &Material::cohesion_force, "force",
         "tensile strength F_c of a neck (0: no cohesion); the force unit of sigma~", 0.0,

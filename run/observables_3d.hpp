@@ -50,6 +50,8 @@ double packing_kinetic_energy(const World3& world, const CompactionBox3& box);
 
 // Coordination: z = 2 (closed sphere–sphere contacts) / N, and z without rattlers (spheres with
 // fewer than 4 closed contacts, walls included, removed iteratively; d + 1 = 4 in 3D).
+// "Closed" is the 2D active contact (observables.hpp is_active_contact): a neck, or kClosed with
+// R_n > 0; the count and the removal are the 2D ones with min_contacts = 4.
 struct Coordination3 {
   double z = 0.0;
   double z_no_rattlers = 0.0;

@@ -13,7 +13,7 @@
 // and breaks in step N + 1.
 //
 // Tolerances, relative to the scene's scale (force m g or F_c, g Δt, r): the solver stops at a
-// relative impulse change of 1e-10, which leaves errors ~1e-9 in the slowly converging chains;
+// relative impulse change of 1e-12, which leaves errors ~1e-9 in the slowly converging chains;
 // gaps closed to round-off (~1e-16) feed back as forces m h/Δt² ~ 1e-10 m g. Both are far below
 // any error of the physics (a factor, a sign, a step), which is O(1).
 #include <gtest/gtest.h>
@@ -35,10 +35,13 @@ constexpr double kTimeSteps[] = {1e-2, 1e-3};
 constexpr double kForceTol = 1e-7;
 constexpr double kMotionTol = 1e-8;
 
+// ε = 1e-12 (as the 2D cohesion tests): the chains converge slowly (a rate close to 1 per sweep),
+// and the stopping rule Σ|ΔR| ≤ ε Σ|R| leaves errors ~ε/(1 − rate): at ε = 1e-10 the sliding
+// cantilever's velocities were off by 3e-7 relative, at 1e-12 by ~1e-9.
 WorldSettings cohesive_settings(double dt, double gravity_y, const Material& particles) {
   WorldSettings ws = settings_3d(dt, gravity_y, particles);
-  ws.solver.tolerance = 1e-10;
-  ws.solver.max_sweeps = 20000;
+  ws.solver.tolerance = 1e-12;
+  ws.solver.max_sweeps = 50000;
   return ws;
 }
 
@@ -396,8 +399,9 @@ TEST(World3Cantilever, HoldsAtCriticalLengthWithTheShearAndBendingMomentOfStatic
                  distance_inf(c.torque_r, moment) <= tol * kRadius &&
                  std::abs(c.torque_o) <= tol * kRadius && c.neck && c.state == kClosed;
             const BodyId b = s.spheres[k];
+            // Rotation angle 2 |q_v| of the sphere: no turning.
             ok = ok && distance_inf(s.world.position(b), s.x0(k)) <= kMotionTol * kRadius &&
-                 norm(s.world.angular_velocity(b)) <= kMotionTol * kG * dt / kRadius;
+                 2.0 * norm(s.world.orientation(b).v) <= kMotionTol;
           }
           if (!ok) {
             ++failures;

@@ -343,6 +343,23 @@ TEST(World3RollingResistance, SphereRollsWithReducedAccelerationWhenTanThetaAbov
   }
 }
 
+// A locked contact (at rest on an incline, tan θ = 0.05 < μ_r = 0.1, turned by φ = 0.7, 2000
+// steps at Δt = 1e-3) keeps its friction force in the tangent plane: |R_t·n| stays at round-off
+// (1e-12 m g), and R_n = m g cos θ. (The free minimiser of the coupled tangential/rolling block
+// is found in the tangent plane, where n × (n × x) = −x; a component of P_t along n is outside
+// that plane and must not be carried from sweep to sweep or from step to step.)
+TEST(World3RollingResistance, LockedContactKeepsItsFrictionForceInTheTangentPlane) {
+  Incline3 s(1e-3, std::atan(0.05), 0.7, {.friction = 1.0, .rolling_friction = 0.1});
+  for (int k = 1; k <= 2000; ++k) {
+    s.world.step();
+    const ContactView3 c = s.contact();
+    ASSERT_LE(std::abs(dot(c.force_t, c.normal)), 1e-12 * kWeight)
+        << "step " << k << ": R_t = " << str(c.force_t) << ", n = " << str(c.normal)
+        << ", R_n = " << c.force_n;
+    ASSERT_NEAR(c.force_n, kMass * s.g_cos, 1e-9 * kWeight) << "step " << k;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Torsion friction (M12): |T_o| ≤ μ_o r̄ R_n about the normal.
 

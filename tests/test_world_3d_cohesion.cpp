@@ -158,6 +158,103 @@ TEST(World3Cohesion, ImpactFormsANeckThatHoldsAPullBelowTheCohesionForce) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The moment bounds of a necked sphere on a plane under gravity (R_n = m g cos θ):
+//   load: |T_r| ≤ μ_r r (R_n + F_c),   |T_o| ≤ μ_o r (R_n + F_c);
+//   neck: |T_r| ≤ μ_r r min(R_n + F_c, F_c) = μ_r r F_c, and likewise T_o (R_n > 0 here).
+
+// A sphere necked to a cohesive plane through the origin with normal n = (−sin θ, cos θ, 0)
+// (downhill s = −(cos θ, sin θ, 0), rolling axis e = n × s).
+struct NeckedIncline {
+  NeckedIncline(double dt, double theta, const Material& m, Vec3 w_start = {})
+      : world(cohesive_settings(dt, -kG, {})) {
+    n = {-std::sin(theta), std::cos(theta), 0.0};
+    s = {-std::cos(theta), -std::sin(theta), 0.0};
+    e = cross(n, s);
+    plane = world.add_plane({.point = {}, .normal = n, .material = m});
+    sphere = world.add_sphere(sphere_at(kRadius * n, {}, w_start));
+    EXPECT_EQ(world.form_necks(1e-9), 1u);
+  }
+  World3 world;
+  Vec3 n{}, s{}, e{};
+  BodyId plane, sphere;
+};
+
+// F_c = m g/2, μ_r = 0.2, μ = 1, sin θ = 1.05 μ_r F_c/(m g) (5 % above the neck law's critical
+// angle, where r m g sin θ = μ_r r F_c): under the neck law the sphere rolls without slipping
+// against T_r = μ_r r F_c, a = 5/7 (g sin θ − μ_r F_c/m), kRolling; under the load law the
+// bound μ_r r (m g cos θ + F_c) ≈ 3 μ_r r F_c holds it at rest (locked, T_r = r m g sin θ).
+TEST(World3RollingLaw, NeckedSphereRollsAboveTheNeckBoundUnderTheNeckLawAndRestsUnderTheLoadLaw) {
+  const double fc = 0.5 * kWeight;
+  const double mu_r = 0.2;
+  const double theta = std::asin(1.05 * mu_r * fc / kWeight);
+  for (const double dt : kTimeSteps) {
+    SCOPED_TRACE(dt);
+    {
+      NeckedIncline s(dt, theta,
+                      {.friction = 1.0,
+                       .rolling_friction = mu_r,
+                       .cohesion_force = fc,
+                       .rolling_law = RollingLaw::neck});
+      const double a = 5.0 / 7.0 * (kG * std::sin(theta) - mu_r * fc / kMass);
+      ASSERT_GT(a, 0.0);
+      for (int k = 1; k <= static_cast<int>(std::lround(0.2 / dt)); ++k) {
+        s.world.step();
+        const ContactView3 c = contact_between(s.world, s.plane, s.sphere).value_or(ContactView3{});
+        ASSERT_LE(distance_inf(s.world.velocity(s.sphere), (k * dt * a) * s.s), 1e-9 * kG * k * dt)
+            << "step " << k << ": v = " << str(s.world.velocity(s.sphere));
+        ASSERT_LE(distance_inf(c.torque_r, (-mu_r * kRadius * fc) * s.e), 1e-9 * kWeight * kRadius)
+            << "step " << k << ": T_r = " << str(c.torque_r);
+        ASSERT_EQ(c.state, kClosed | kRolling) << "step " << k;
+      }
+    }
+    {
+      NeckedIncline s(dt, theta,
+                      {.friction = 1.0,
+                       .rolling_friction = mu_r,
+                       .cohesion_force = fc,
+                       .rolling_law = RollingLaw::load});
+      for (int k = 1; k <= 500; ++k) s.world.step();
+      const ContactView3 c = contact_between(s.world, s.plane, s.sphere).value_or(ContactView3{});
+      expect_near(s.world.position(s.sphere), kRadius * s.n, 1e-12, "position");
+      expect_near(c.torque_r, (-kRadius * kWeight * std::sin(theta)) * s.e, 1e-9 * kWeight, "T_r");
+      EXPECT_EQ(c.state, kClosed);
+    }
+  }
+}
+
+// Torsion on a necked sphere resting on a horizontal cohesive plane (F_c = 2 m g, μ_o = 0.1,
+// μ = 1), spinning at ω_0 = 5 about ŷ: the torsion bound is shifted by the neck, so the spin
+// decelerates at μ_o r B/I with B = m g + F_c = 3 m g under the load law, and B = min(m g + F_c,
+// F_c) = F_c = 2 m g under the neck law (which bounds T_o as it bounds T_r), kTwisting; checked
+// over the first 0.2 time units (the stop comes at ω_0 I/(μ_o r B) ≥ 0.34).
+TEST(World3RollingLaw, TorsionOfANeckedSphereIsBoundedByTheShiftedLoadOrByTheNeckStrength) {
+  const double fc = 2.0 * kWeight;
+  const double mu_o = 0.1;
+  const double w0 = 5.0;
+  for (const RollingLaw law : {RollingLaw::load, RollingLaw::neck}) {
+    for (const double dt : kTimeSteps) {
+      SCOPED_TRACE(::testing::Message() << "law " << int(law) << ", dt " << dt);
+      NeckedIncline s(
+          dt, 0.0,
+          {.friction = 1.0, .torsion_friction = mu_o, .cohesion_force = fc, .rolling_law = law},
+          {0.0, w0, 0.0});
+      const double bound = mu_o * kRadius * (law == RollingLaw::load ? kWeight + fc : fc);
+      const double decel = bound / kInertia;
+      ASSERT_GT(w0 / decel, 0.3);
+      for (int k = 1; k <= static_cast<int>(std::lround(0.2 / dt)); ++k) {
+        s.world.step();
+        const ContactView3 c = contact_between(s.world, s.plane, s.sphere).value_or(ContactView3{});
+        ASSERT_NEAR(s.world.angular_velocity(s.sphere).y, w0 - k * dt * decel, 1e-9 * w0)
+            << "step " << k;
+        ASSERT_NEAR(c.torque_o, -bound, 1e-9 * bound) << "step " << k;
+        ASSERT_EQ(c.state, kClosed | kTwisting) << "step " << k;
+        ASSERT_TRUE(c.neck) << "step " << k;
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Hanging chain: a cohesive ceiling y = 0 (normal −ŷ) and n touching spheres hanging below it,
 // centres at (0.4, −r (2k + 1), −0.3), necked at t = 0 by form_necks. Contact k (k = 0: ceiling
 // – sphere 0; k ≥ 1: sphere k−1 – sphere k) carries the weight below it in tension:

@@ -44,6 +44,10 @@ void build_row(const CandidatePair3& c, const Bodies3& bodies, const Periodicity
   row.w = delassus_3d(tangential_inverse_mass(mi), mi.inv_inertia, row.ri,
                       tangential_inverse_mass(mj), mj.inv_inertia, row.rj);
   row.w.w_nn = dot(row.n, hadamard(mi.inv_mass, row.n)) + dot(row.n, hadamard(mj.inv_mass, row.n));
+  // The impulses a persisting pair keeps (warm start) lay in last step's tangent plane: their
+  // parts in this step's (in 2D the scalar P_t turns with the frame by itself).
+  row.pt = tangential_part(row.pt, row.n);
+  row.pr = tangential_part(row.pr, row.n);
 }
 
 // r̄ = 2 r_i r_j/(r_i + r_j) for two spheres, r_j for a sphere on a plane (as in 2D).

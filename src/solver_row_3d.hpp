@@ -72,8 +72,11 @@ inline LocalSolution3 local_solution(const SolverRow3& c, const BodyVelocity3& b
   if (phat > 0.0) {
     const Vec3 ut = tangential_part(dv, n) - cross(rj * bj.w + ri * bi.w, n);
     const Vec3 dw = bj.w - bi.w;
-    const Vec3 free_t = ut - (c.w.w_tt * c.pt + c.w.c * cross(n, c.pr));
-    const Vec3 free_r = tangential_part(dw, n) - (c.w.w_rr * c.pr - c.w.c * cross(n, c.pt));
+    // Projected onto the tangent plane: the block solver's elimination holds there only
+    // (n × (n × x) = −x), and a component along n left by round-off would grow by w_tt/schur
+    // (3.5 for a sphere on a plane) in every sweep of a locked contact.
+    const Vec3 free_t = tangential_part(ut - (c.w.w_tt * c.pt + c.w.c * cross(n, c.pr)), n);
+    const Vec3 free_r = tangential_part(dw - (c.w.w_rr * c.pr - c.w.c * cross(n, c.pt)), n);
     const double free_o = dot(dw, n) - c.w.w_rr * c.po;
     const double bt = frozen ? frozen->t : c.mu * phat;
     const double br = frozen ? frozen->r : moment_bound(c.roll_arm, phat, c.cohesion_impulse);

@@ -4,14 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <limits>
-#include <memory>
 #include <numbers>
 #include <stdexcept>
-#include <system_error>
 #include <vector>
 
+#include "cairo_png.hpp"
 #include "output_vtk.hpp"
 
 namespace compacta {
@@ -20,26 +18,9 @@ namespace {
 
 constexpr int kCairoMaxPx = 32767;
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-
-void set_colour(cairo_t* cr, Rgb c) {
-  cairo_set_source_rgb(cr, c.r, c.g, c.b);
-}
-
-Rgb mix(Rgb a, Rgb b, double t) {
-  return {a.r + t * (b.r - a.r), a.g + t * (b.g - a.g), a.b + t * (b.b - a.b)};
-}
-
-void line(cairo_t* cr, Vec2 a, Vec2 b) {
-  cairo_move_to(cr, a.x, a.y);
-  cairo_line_to(cr, b.x, b.y);
-  cairo_stroke(cr);
-}
+using cairo_png::line;
+using cairo_png::mix;
+using cairo_png::set_colour;
 
 // The x offsets at which an object spanning [lo, hi] in x is drawn: itself, and with a periodic
 // boundary the image on the other side of each seam it crosses (the box clip cuts the rest).
@@ -166,29 +147,8 @@ Vec2 RenderView::to_pixel(Vec2 p) const {
           static_cast<double>(height_px) - margin_px - (p.y - y_min) * scale};
 }
 
-RenderView render_view(const World& world, const RenderSettings& s) {
-  const Bodies& bodies = world.bodies();
-  const WorldSettings& ws = world.settings();
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  double x_lo = inf, x_hi = -inf, y_lo = inf, y_hi = -inf;
-  for (const std::uint32_t index : bodies.disks) {
-    const Vec2 x = bodies.pose[index].x;
-    const double r = bodies.mass[index].radius;
-    x_lo = std::min(x_lo, x.x - r);
-    x_hi = std::max(x_hi, x.x + r);
-    y_lo = std::min(y_lo, x.y - r);
-    y_hi = std::max(y_hi, x.y + r);
-  }
-  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
-    const BodyInfo& info = bodies.info[b];
-    if (info.kind == BodyKind::disk || info.normal.x != 0.0) continue;  // horizontal walls only
-    y_lo = std::min(y_lo, bodies.pose[b].x.y);
-    y_hi = std::max(y_hi, bodies.pose[b].x.y);
-  }
-  if (ws.periodic_x) {
-    x_lo = 0.0;
-    x_hi = ws.period_x;
-  }
+RenderView fit_render_view(double x_lo, double x_hi, double y_lo, double y_hi,
+                           const RenderSettings& s) {
   RenderView v;
   v.x_min = x_lo < x_hi ? x_lo : 0.0;
   v.x_max = x_lo < x_hi ? x_hi : 1.0;
@@ -213,11 +173,37 @@ RenderView render_view(const World& world, const RenderSettings& s) {
   return v;
 }
 
+RenderView render_view(const World& world, const RenderSettings& s) {
+  const Bodies& bodies = world.bodies();
+  const WorldSettings& ws = world.settings();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double x_lo = inf, x_hi = -inf, y_lo = inf, y_hi = -inf;
+  for (const std::uint32_t index : bodies.disks) {
+    const Vec2 x = bodies.pose[index].x;
+    const double r = bodies.mass[index].radius;
+    x_lo = std::min(x_lo, x.x - r);
+    x_hi = std::max(x_hi, x.x + r);
+    y_lo = std::min(y_lo, x.y - r);
+    y_hi = std::max(y_hi, x.y + r);
+  }
+  for (std::uint32_t b = 0; b < bodies.size(); ++b) {
+    const BodyInfo& info = bodies.info[b];
+    if (info.kind == BodyKind::disk || info.normal.x != 0.0) continue;  // horizontal walls only
+    y_lo = std::min(y_lo, bodies.pose[b].x.y);
+    y_hi = std::max(y_hi, bodies.pose[b].x.y);
+  }
+  if (ws.periodic_x) {
+    x_lo = 0.0;
+    x_hi = ws.period_x;
+  }
+  return fit_render_view(x_lo, x_hi, y_lo, y_hi, s);
+}
+
 void render_png(const World& world, const std::string& path, const RenderSettings& s) {
   const RenderView v = render_view(world, s);
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(
+  const cairo_png::Surface surface(
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, v.width_px, v.height_px));
-  std::unique_ptr<cairo_t, ContextDeleter> context(cairo_create(surface.get()));
+  const cairo_png::Context context(cairo_create(surface.get()));
   cairo_t* cr = context.get();
   set_colour(cr, s.background);
   cairo_paint(cr);
@@ -241,18 +227,7 @@ void render_png(const World& world, const std::string& path, const RenderSetting
   if (s.draw_walls) draw_walls(cr, world, v, s, px);
   if (s.draw_box) draw_box(cr, world, v, s, px);
 
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error(std::string("cairo: ") + cairo_status_to_string(cairo_status(cr)));
-  }
-  cairo_surface_flush(surface.get());
-  const std::string tmp = path + ".tmp";
-  const cairo_status_t written = cairo_surface_write_to_png(surface.get(), tmp.c_str());
-  if (written != CAIRO_STATUS_SUCCESS) {
-    throw std::runtime_error("cannot write " + tmp + ": " + cairo_status_to_string(written));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + ec.message());
+  cairo_png::write_png(cr, surface.get(), path);
 }
 
 }  // namespace compacta

@@ -57,6 +57,11 @@ struct RenderView {
 };
 
 RenderView render_view(const World& world, const RenderSettings& settings);
+// The view of the extent [x_lo, x_hi] × [y_lo, y_hi] [length] at settings.width_px (an empty
+// extent: [0, 1] in x; a single height or none: a square around it), as render_view makes it
+// from the World's extent; shared with the 3D picture (render_png_3d.hpp).
+RenderView fit_render_view(double x_lo, double x_hi, double y_lo, double y_hi,
+                           const RenderSettings& settings);
 
 // Draws the World into a PNG at `path` (written to path.tmp, then renamed). Throws
 // std::runtime_error if the file cannot be written, std::invalid_argument for a picture Cairo

@@ -20,3 +20,6 @@ target_link_libraries(compacta-bench-solvers PRIVATE compacta_bench)
 
 add_executable(compacta-bench-error error_curve.cpp)
 target_link_libraries(compacta-bench-error PRIVATE compacta_bench)
+
+add_executable(compacta-bench-micro3d micro3d.cpp)
+target_link_libraries(compacta-bench-micro3d PRIVATE compacta_bench)

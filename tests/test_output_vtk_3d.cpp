@@ -1,12 +1,14 @@
 // ParaView output of a World3 (run/output_vtk_3d.hpp), parsed back by a small reader of the VTK
 // XML arrays: counts, components, every number bit for bit (shortest round-trip decimals), the
 // lines of a loaded column (sphere pairs, floor and piston to the contact point) and of pairs
-// necked across the x and z seams (drawn to b's nearest image, length 2r).
+// necked across the x and z seams (drawn to b's nearest image, length 2r); and, where
+// python3-vtk is installed, the files read by VTK's own vtkXMLPolyDataReader without complaint.
 #include "output_vtk_3d.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -197,6 +199,57 @@ TEST_F(OutputVtk3, PairsAcrossTheSeamsRunToTheNearestImage) {
     EXPECT_TRUE(outside);
     EXPECT_FALSE(from_outside);
   }
+}
+
+// VTK's reader on both files: its messages (none expected) and a summary line per file.
+constexpr const char* kVtkReader = R"PY(
+import sys
+from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+messages = vtkStringOutputWindow()
+vtkOutputWindow.SetInstance(messages)
+for path in sys.argv[1:]:
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(path)
+    r.Update()
+    pd = r.GetOutput()
+    arrays = [pd.GetPointData().GetArray(i) for i in range(pd.GetPointData().GetNumberOfArrays())]
+    arrays += [pd.GetCellData().GetArray(i) for i in range(pd.GetCellData().GetNumberOfArrays())]
+    print(pd.GetNumberOfPoints(), pd.GetNumberOfVerts(), pd.GetNumberOfLines(),
+          " ".join("%s:%d" % (a.GetName(), a.GetNumberOfComponents()) for a in arrays))
+print("messages:" + messages.GetOutput().replace("\n", " "))
+)PY";
+
+TEST_F(OutputVtk3, VtkReadsBothFiles) {
+  const std::string probe =
+      std::string(COMPACTA_PYTHON) + " -c 'import vtkmodules.vtkIOXML' >/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) GTEST_SKIP() << COMPACTA_PYTHON << " cannot import vtk";
+  WorldSettings ws = periodic(5.0);
+  ws.gravity = {0.0, -1.0};
+  World3 world(ws, 5.0);
+  world.add_plane({});
+  world.add_piston({.y = 4.0, .force = 1.0, .feels_gravity = false});
+  world.add_sphere({.position = {2.5, 1.0, 2.5}});
+  world.add_sphere({.position = {2.5, 3.0, 2.5}});
+  world.step();
+  write_particles_vtp(world, file("p.vtp"));
+  write_contacts_vtp(world, file("c.vtp"));
+  std::ofstream(file("read.py")) << kVtkReader;
+  const std::string cmd = std::string(COMPACTA_PYTHON) + " " + file("read.py") + " " +
+                          file("p.vtp") + " " + file("c.vtp");
+  std::string text;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buf[4096];
+  std::size_t got;
+  while ((got = fread(buf, 1, sizeof(buf), pipe)) > 0) text.append(buf, got);
+  EXPECT_EQ(pclose(pipe), 0) << text;
+  EXPECT_EQ(text,
+            "2 2 0 radius:1 velocity:3 angular_velocity:3 contact_count:1 wall_contact_count:1 "
+            "id:1\n"
+            "6 0 3 force_n:1 force_t:3 torque_r:3 torque_o:1 gap:1 neck:1 state:1 kind:1 "
+            "body_a:1 body_b:1\n"
+            "messages:\n");
 }
 
 }  // namespace

@@ -122,25 +122,7 @@ void OutputFiles::write_level(int level, double sigma_tilde, const Measurement& 
 
 void OutputFiles::write_vtk(const World& world, const fs::path& dir, int frame,
                             std::vector<double>& times) {
-  fs::create_directories(dir / "vtk");
-  char name[64];
-  std::snprintf(name, sizeof name, "%06d", frame);
-  const std::string particles = std::string("vtk/particles_") + name + ".vtp";
-  const std::string contacts = std::string("vtk/contacts_") + name + ".vtp";
-  write_particles_vtp(world, (dir / particles).string());
-  write_contacts_vtp(world, (dir / contacts).string());
-  if (static_cast<std::size_t>(frame) >= times.size()) times.resize(frame + 1);
-  times[frame] = world.time();
-  times.resize(frame + 1);
-  PvdSeries pp(dir.string(), "particles");
-  PvdSeries pc(dir.string(), "contacts");
-  for (std::size_t f = 0; f < times.size(); ++f) {
-    std::snprintf(name, sizeof name, "%06zu", f);
-    pp.add(times[f], std::string("vtk/particles_") + name + ".vtp");
-    pc.add(times[f], std::string("vtk/contacts_") + name + ".vtp");
-  }
-  pp.write();
-  pc.write();
+  write_vtk_frame(world, dir, frame, times);
 }
 
 void OutputFiles::flush() {

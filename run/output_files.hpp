@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "measure.hpp"
+#include "output_vtk.hpp"
+#include "output_vtk_3d.hpp"
 #include "scenario.hpp"
 #include "scenes.hpp"
 #include "world.hpp"
@@ -66,5 +68,31 @@ class OutputFiles {
   std::FILE* profiles_ = nullptr;
   std::FILE* levels_ = nullptr;
 };
+
+// ParaView frame `frame` of a World or World3 state: DIR/vtk/particles_NNNNNN.vtp and
+// contacts_NNNNNN.vtp, and the collections DIR/particles.pvd, DIR/contacts.pvd rewritten with
+// the frames 0…frame (times[f] the time of frame f; this one's set here).
+template <class W>
+void write_vtk_frame(const W& world, const std::filesystem::path& dir, int frame,
+                     std::vector<double>& times) {
+  std::filesystem::create_directories(dir / "vtk");
+  char name[64];
+  std::snprintf(name, sizeof name, "%06d", frame);
+  const std::string particles = std::string("vtk/particles_") + name + ".vtp";
+  const std::string contacts = std::string("vtk/contacts_") + name + ".vtp";
+  write_particles_vtp(world, (dir / particles).string());
+  write_contacts_vtp(world, (dir / contacts).string());
+  times.resize(static_cast<std::size_t>(frame) + 1);
+  times[static_cast<std::size_t>(frame)] = world.time();
+  PvdSeries pp(dir.string(), "particles");
+  PvdSeries pc(dir.string(), "contacts");
+  for (std::size_t f = 0; f < times.size(); ++f) {
+    std::snprintf(name, sizeof name, "%06zu", f);
+    pp.add(times[f], std::string("vtk/particles_") + name + ".vtp");
+    pc.add(times[f], std::string("vtk/contacts_") + name + ".vtp");
+  }
+  pp.write();
+  pc.write();
+}
 
 }  // namespace compacta

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "constants.hpp"
 #include "observables_3d.hpp"
@@ -16,6 +17,7 @@
 #include "output_schedule.hpp"
 #include "packing_setup.hpp"
 #include "packings_3d.hpp"
+#include "render_png_3d.hpp"
 #include "rest_rule.hpp"
 #include "run_folder.hpp"
 #include "scenario_io.hpp"
@@ -76,6 +78,10 @@ class Run3 {
   void write_series_row();
   void write_level(bool at_rest);
   void write_packing(const fs::path& path) const;
+  void write_vtk() { write_vtk_frame(*world_, dir_, vtk_frames_++, vtk_times_); }
+  void write_picture(const std::string& name) const {
+    if (s_.output.png) render_png(*world_, (dir_ / name).string());
+  }
   void write_summary(const char* status) const;
   double area() const { return world_->box().period_x * world_->box().period_z; }
   double load() const { return applied_ + s_.gravity * world_->mass(box_.piston) / area(); }
@@ -93,6 +99,8 @@ class Run3 {
   std::uint64_t step_ = 0, level_start_ = 0;
   int level_ = 0;
   int finished_ = 0;  // 1 at rest / target reached, 2 time limit
+  int vtk_frames_ = 0;
+  std::vector<double> vtk_times_;
   std::FILE* series_ = nullptr;
   std::FILE* levels_ = nullptr;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
@@ -171,6 +179,8 @@ int Run3::start() {
   }
   write_series_row();
   write_packing(dir_ / "initial_packing.csv");
+  write_vtk();
+  write_picture("initial.png");
   if (!o_.quiet) {
     std::printf(
         "compacta %s: %zu spheres (3D), L_x = L_z = %g, initial solid fraction %.4f, "
@@ -199,12 +209,21 @@ int Run3::start() {
     }
     running = step_protocol();
     if (OutputSchedule::due(every.series, step_)) write_series_row();
+    if (OutputSchedule::due(every.vtk, step_)) write_vtk();
+    if (OutputSchedule::due(every.png, step_)) {
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%09llu.png", static_cast<unsigned long long>(step_));
+      fs::create_directories(dir_ / "pictures");
+      write_picture((fs::path("pictures") / name).string());
+    }
     if (o_.abort_after_steps >= 0 && step_ >= static_cast<std::uint64_t>(o_.abort_after_steps)) {
       std::fclose(series_);
       return kRunAborted;
     }
   }
   if (!OutputSchedule::due(every.series, step_)) write_series_row();
+  if (!OutputSchedule::due(every.vtk, step_)) write_vtk();
+  write_picture("final.png");
   std::fclose(series_);
   if (levels_ != nullptr) std::fclose(levels_);
   write_packing(dir_ / "final_packing.csv");

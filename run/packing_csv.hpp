@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "packings.hpp"
+#include "packings_3d.hpp"
 
 namespace compacta {
 
@@ -44,5 +45,13 @@ void write_packing_csv(const Packing& p, const std::filesystem::path& path);
 // radius ≤ 0 or a file without disks. `lines`, if given, receives the line of each disk. Blank
 // lines and other comments are skipped; x is used as given (the engine wraps it into [0, L_x)).
 Packing read_packing_csv(const std::filesystem::path& path, std::vector<int>* lines = nullptr);
+
+// Spheres (dimension = 3): the same format with a second period and a z column,
+//   # period_x = 20
+//   # period_z = 20
+//   x,y,z,radius
+// and the same checks (read_packing_csv_3d); y is vertical, x and z periodic.
+void write_packing_csv(const Packing3& p, const std::filesystem::path& path);
+Packing3 read_packing_csv_3d(const std::filesystem::path& path, std::vector<int>* lines = nullptr);
 
 }  // namespace compacta

@@ -15,6 +15,7 @@
 #include "observables_3d.hpp"
 #include "output_files.hpp"
 #include "output_schedule.hpp"
+#include "packing_csv.hpp"
 #include "packing_setup.hpp"
 #include "packings_3d.hpp"
 #include "render_png_3d.hpp"
@@ -37,10 +38,16 @@ double ballistic_period_3d(const Scenario& s) {
 
 namespace {
 
+// The narrowest periodic box, 4 (2 r_max + a) with a = solver.alert_distance × r, as in 2D
+// (docs/formats.md): a pair then never reaches two images.
+double min_period_3d(const Scenario& s, double r_max) {
+  return 4.0 * (2.0 * r_max + s.solver_alert_distance * s.packing.radius);
+}
+
 // What a 3D run refuses before it makes a folder (the parser checked each key's range).
 std::string refusal_3d(const Scenario& s) {
-  if (s.packing.kind != PackingKind::ballistic) {
-    return "dimension = 3: only packing.kind = \"ballistic\" is implemented";
+  if (s.packing.kind == PackingKind::fractal) {
+    return "dimension = 3: packing.kind = \"fractal\" is not implemented in 3D (ballistic or file)";
   }
   if (s.solver.method != SolverMethod::sequential) {
     return "dimension = 3: only solver.method = \"sequential\" is implemented";
@@ -137,16 +144,36 @@ int Run3::start() {
     std::fprintf(stderr, "%s: %s\n", s_.source_file.c_str(), why.c_str());
     return kRunBadInput;
   }
-  const double period = ballistic_period_3d(s_);
-  const Packing3 packing = ballistic_deposit_3d({.count = s_.packing.count,
-                                                 .radius = s_.packing.radius,
-                                                 .period_x = period,
-                                                 .period_z = period,
-                                                 .capture_distance = s_.packing.capture_distance,
-                                                 .seed = s_.seed});
+  Packing3 packing;
+  if (s_.packing.kind == PackingKind::file) {
+    try {
+      packing = read_packing_csv_3d(fs::path(s_.source_dir) / s_.packing.file);
+    } catch (const PackingFileError& e) {
+      std::fprintf(stderr, "%s: packing.file: %s\n", s_.source_file.c_str(), e.what());
+      return kRunBadInput;
+    }
+    // The resolved scenario names the file by its absolute path (as in 2D).
+    s_.packing.file =
+        fs::absolute(fs::path(s_.source_dir) / s_.packing.file).lexically_normal().string();
+  } else {
+    const double period = ballistic_period_3d(s_);
+    packing = ballistic_deposit_3d({.count = s_.packing.count,
+                                    .radius = s_.packing.radius,
+                                    .period_x = period,
+                                    .period_z = period,
+                                    .capture_distance = s_.packing.capture_distance,
+                                    .seed = s_.seed});
+  }
+  double r_max = 0.0;
+  for (const double r : packing.radii) r_max = std::max(r_max, r);
+  if (std::min(packing.period_x, packing.period_z) < min_period_3d(s_, r_max)) {
+    std::fprintf(stderr, "%s: dimension = 3: L_x and L_z must exceed 4 (2 r_max + alert)\n",
+                 s_.source_file.c_str());
+    return kRunBadInput;
+  }
   if (!open_fresh_folder(dir_, lock_)) return kRunBadInput;
   write_text_atomically(dir_ / "scenario.toml", write_scenario(s_));
-  world_ = std::make_unique<World3>(world_settings(s_, period), period);
+  world_ = std::make_unique<World3>(world_settings(s_, packing.period_x), packing.period_z);
   place(packing);
   nu_max_ = s_.analysis.nu_max;
   const auto& p = s_.protocol;
@@ -183,9 +210,10 @@ int Run3::start() {
   write_picture("initial.png");
   if (!o_.quiet) {
     std::printf(
-        "compacta %s: %zu spheres (3D), L_x = L_z = %g, initial solid fraction %.4f, "
+        "compacta %s: %zu spheres (3D), L_x = %g, L_z = %g, initial solid fraction %.4f, "
         "z = %.3f\n",
-        version(), box_.spheres.size(), period, initial_.nu, initial_.z);
+        version(), box_.spheres.size(), packing.period_x, packing.period_z, initial_.nu,
+        initial_.z);
   }
   const OutputSchedule every(s_);
   bool running = true;
@@ -316,17 +344,16 @@ void Run3::write_level(bool at_rest) {
   std::fflush(levels_);
 }
 
-// The spheres as a CSV packing: x,y,z,r per line (docs/formats.md, "3D runs").
+// The spheres as a packing file (packing_csv.hpp): packing.kind = "file" starts a run from it.
 void Run3::write_packing(const fs::path& path) const {
-  std::string text = "# compacta 3D packing: L_x = " + std::to_string(world_->box().period_x) +
-                     ", L_z = " + std::to_string(world_->box().period_z) + "\nx,y,z,r\n";
-  char line[160];
+  Packing3 p;
+  p.period_x = world_->box().period_x;
+  p.period_z = world_->box().period_z;
   for (const BodyId b : box_.spheres) {
-    const Vec3 x = world_->position(b);
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g\n", x.x, x.y, x.z, world_->radius(b));
-    text += line;
+    p.centres.push_back(world_->position(b));
+    p.radii.push_back(world_->radius(b));
   }
-  write_text_atomically(path, text);
+  write_packing_csv(p, path);
 }
 
 void Run3::write_summary(const char* status) const {

@@ -1,7 +1,7 @@
 // A compaction run of spheres (issue 14; scenario key dimension = 3): the 3D counterpart of
 // runner.cpp over World3. The same scenario keys, protocols (shock, vmin, strain, quasistatic),
 // rest rule and output files, with the 3D columns (docs/formats.md, "3D runs"). Not yet in 3D:
-// checkpoints and --resume, profiles, the energy books, packings other than ballistic.
+// checkpoints and --resume, profiles, the energy books, the fractal packing.
 #pragma once
 
 #include "runner.hpp"

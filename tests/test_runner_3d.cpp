@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 
+#include "packing_csv.hpp"
 #include "run_support.hpp"
 #include "runner.hpp"
 #include "runner_3d.hpp"
@@ -63,7 +65,7 @@ TEST(Runner3D, ShockEndsAtRestWithThePistonStressInUnitsOfFcOverRSquared) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   const std::string packing = read_file(dir / "final_packing.csv");
-  EXPECT_NE(packing.find("x,y,z,r\n"), std::string::npos);
+  EXPECT_NE(packing.find("x,y,z,radius\n"), std::string::npos);
   // The resolved scenario says it is 3D and reads back to the same run.
   EXPECT_EQ(read_scenario((dir / "scenario.toml").string()).dimension, 3);
 }
@@ -108,6 +110,10 @@ TEST(Runner3D, WhatThreeDoesNotDoYetIsRefusedBeforeAFolderIsMade) {
   Scenario fractal = small_3d();
   fractal.packing.kind = PackingKind::fractal;
   refused(fractal, "fractal");
+  Scenario missing = small_3d();
+  missing.packing.kind = PackingKind::file;
+  missing.packing.file = "/nonexistent/packing.csv";
+  refused(missing, "missing_file");
   Scenario narrow = small_3d();
   narrow.box.period_x = 2.0;
   refused(narrow, "narrow");
@@ -122,6 +128,51 @@ TEST(Runner3D, AThreeDRunFolderCannotResume) {
   RunOptions r = quiet_into(dir);
   r.resume = true;
   EXPECT_EQ(run_in_folder(r), kRunBadInput);
+}
+
+TEST(Runner3D, AFinalPackingStartsANewRunFromTheSameSpheres) {
+  const fs::path a = testing_support::fresh_test_dir("runner3d_", "file_a");
+  Scenario s = small_3d("[solver]\ntime_step = 0.02\n");
+  s.protocol.max_time = 3.0;
+  ASSERT_EQ(run_scenario(s, quiet_into(a)), kRunOk);
+  const fs::path b = testing_support::fresh_test_dir("runner3d_", "file_b");
+  Scenario t = s;
+  t.packing.kind = PackingKind::file;
+  t.packing.file = (a / "final_packing.csv").string();
+  ASSERT_EQ(run_scenario(t, quiet_into(b)), kRunOk);
+  // Written with 17 digits, read back exactly: the new run starts from those spheres.
+  EXPECT_EQ(read_file(b / "initial_packing.csv"), read_file(a / "final_packing.csv"));
+  EXPECT_EQ(read_scenario((b / "scenario.toml").string()).packing.file, t.packing.file);
+}
+
+TEST(PackingCsv3D, RoundTripsBitForBitAndNamesTheMissingPeriod) {
+  const fs::path dir = testing_support::fresh_test_dir("runner3d_", "csv");
+  fs::create_directories(dir);
+  Packing3 p;
+  p.period_x = 7.25;
+  p.period_z = 1.0 / 3.0;
+  p.centres = {{0.1, 1.0 / 7.0, 0.2}, {3.0, 2.5, 0.3}};
+  p.radii = {0.5, 1e-3};
+  write_packing_csv(p, dir / "p.csv");
+  const Packing3 q = read_packing_csv_3d(dir / "p.csv");
+  EXPECT_EQ(q.period_x, p.period_x);
+  EXPECT_EQ(q.period_z, p.period_z);
+  ASSERT_EQ(q.centres.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(q.centres[k], p.centres[k]);
+    EXPECT_EQ(q.radii[k], p.radii[k]);
+  }
+  std::ofstream(dir / "bad.csv") << "# period_x = 4\nx,y,z,radius\n1,1,1,0.5\n";
+  try {
+    read_packing_csv_3d(dir / "bad.csv");
+    ADD_FAILURE() << "a 3D packing without period_z was read";
+  } catch (const PackingFileError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.message(), "missing '# period_z = <L_z>' line before the header row");
+  }
+  // A 2D file is not a 3D one.
+  std::ofstream(dir / "flat.csv") << "# period_x = 4\n# period_z = 4\nx,y,radius\n1,1,0.5\n";
+  EXPECT_THROW(read_packing_csv_3d(dir / "flat.csv"), PackingFileError);
 }
 
 TEST(Runner3D, AspectRatioGivesTheBoxOfTheDepositsSolidFraction) {

@@ -1,5 +1,6 @@
 // The time step, one named call per stage (PHYSICS.md §2–5), for both dimensions: World (disks)
-// and World3 (spheres) give the stages, this is their order.
+// and World3 (spheres) give the stages, this is their order; and the parts of the stages that
+// are the same code for both (alert distances, the solves, explicit necks).
 #include <algorithm>
 
 #include "integrate.hpp"
@@ -12,14 +13,97 @@ namespace compacta {
 struct StepStages {
   template <class W>
   static StepStats step(W& w);
+
+  // The lower bound of the per-pair alert distances: every pair below max(alert_distance, 2 d_c)
+  // gets a row, so that a neck stays a candidate up to d_c.
+  template <class W>
+  static double base_alert_distance(const W& w) {
+    double d_c = w.settings_.particle_material.cohesion_range;
+    for (const auto& info : w.bodies_.info) {
+      if (info.kind != BodyKind::disk) d_c = std::max(d_c, info.material.cohesion_range);
+    }
+    return std::max(w.settings_.alert_distance, 2.0 * d_c);
+  }
+
+  // One global alert (form_necks): two bodies approach each other by at most 2 v_max Δt per
+  // step; a factor 2 of margin for velocities raised by impulses within the step.
+  template <class W>
+  static double alert_distance(const W& w) {
+    return std::max(base_alert_distance(w), 4.0 * max_speed(w.bodies_) * w.settings_.time_step);
+  }
+
+  template <class W, class Rows>
+  static SolveStats solve_rows(W& w, Rows& rows, const SolverSettings& settings) {
+    typename W::SolverContextType ctx{rows,           w.bodies_.velocity, w.bodies_.mass,
+                                      w.bodies_.pose, settings,           w.rng_};
+    return solve(ctx);
+  }
+
+  template <class W>
+  static SolveStats solve_contacts(W& w) {
+    auto rows = w.contacts_.rows();
+    return solve_rows(w, rows, w.settings_.solver);
+  }
+
+  // Resumes the solve on the rows within two rows of the pairs just added (stage 5b). The step's
+  // residual is that of the full solve: no residual pass over the near rows.
+  template <class W, class Pair>
+  static SolveStats solve_around(W& w, std::span<const Pair> added) {
+    w.contacts_.gather_near(added, w.bodies_, w.near_);
+    SolverSettings near_settings = w.settings_.solver;
+    near_settings.law_residual = false;
+    const SolveStats stats = solve_rows(w, w.near_.rows, near_settings);
+    w.contacts_.scatter_near(w.near_);
+    return stats;
+  }
+
+  template <class W>
+  static std::uint64_t form_necks(W& w, double max_gap) {
+    w.find_contacts(std::max(alert_distance(w), max_gap));
+    const NeckEvents e = w.update_contacts();
+    const std::uint64_t formed =
+        e.formed + w.contacts_.form_necks_within(max_gap, w.bodies_, w.settings_);
+    w.run_.necks_formed += formed;
+    w.run_.necks_broken += e.broken;
+    return formed;
+  }
 };
 
 StepStats World::step() {
   return StepStages::step(*this);
 }
-
 StepStats World3::step() {
   return StepStages::step(*this);
+}
+double World::base_alert_distance() const {
+  return StepStages::base_alert_distance(*this);
+}
+double World3::base_alert_distance() const {
+  return StepStages::base_alert_distance(*this);
+}
+double World::alert_distance() const {
+  return StepStages::alert_distance(*this);
+}
+double World3::alert_distance() const {
+  return StepStages::alert_distance(*this);
+}
+SolveStats World::solve_contacts() {
+  return StepStages::solve_contacts(*this);
+}
+SolveStats World3::solve_contacts() {
+  return StepStages::solve_contacts(*this);
+}
+SolveStats World::solve_around(std::span<const CandidatePair> added) {
+  return StepStages::solve_around(*this, added);
+}
+SolveStats World3::solve_around(std::span<const CandidatePair3> added) {
+  return StepStages::solve_around(*this, added);
+}
+std::uint64_t World::form_necks(double max_gap) {
+  return StepStages::form_necks(*this, max_gap);
+}
+std::uint64_t World3::form_necks(double max_gap) {
+  return StepStages::form_necks(*this, max_gap);
 }
 
 template <class W>

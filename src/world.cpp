@@ -88,21 +88,6 @@ void World::set_velocity(BodyId b, Vec2 v, double w) {
   bodies_.velocity[b.index] = {v, w};
 }
 
-double World::base_alert_distance() const {
-  double d_c = settings_.particle_material.cohesion_range;
-  for (const auto& info : bodies_.info) {
-    if (info.kind != BodyKind::disk) d_c = std::max(d_c, info.material.cohesion_range);
-  }
-  // Necks must stay candidates up to d_c.
-  return std::max(settings_.alert_distance, 2.0 * d_c);
-}
-
-double World::alert_distance() const {
-  // Two bodies approach each other by at most 2 v_max Δt per step; a factor 2 of margin for
-  // velocities raised by impulses within the step.
-  return std::max(base_alert_distance(), 4.0 * max_speed(bodies_) * settings_.time_step);
-}
-
 void World::find_contacts(double alert) {
   search_.find(bodies_, {alert, settings_.periodic_x, settings_.period_x}, candidates_);
 }
@@ -112,23 +97,6 @@ void World::find_contacts_per_pair(double alert) {
   search_.find(bodies_,
                {alert, settings_.periodic_x, settings_.period_x, settings_.time_step, extension_},
                candidates_);
-}
-
-SolveStats World::solve_contacts() {
-  SolverContext ctx{contacts_.rows(), bodies_.velocity, bodies_.mass,
-                    bodies_.pose,     settings_.solver, rng_};
-  return solve(ctx);
-}
-
-SolveStats World::solve_around(std::span<const CandidatePair> added) {
-  contacts_.gather_near(added, bodies_, near_);
-  // The step's residual is that of the full solve: no residual pass over the near rows.
-  SolverSettings near_settings = settings_.solver;
-  near_settings.law_residual = false;
-  SolverContext ctx{near_.rows, bodies_.velocity, bodies_.mass, bodies_.pose, near_settings, rng_};
-  const SolveStats stats = solve(ctx);
-  contacts_.scatter_near(near_);
-  return stats;
 }
 
 NeckEvents World::update_contacts() {
@@ -153,15 +121,6 @@ void World::warm_start() {
 
 void World::store_forces() {
   contacts_.store_forces(settings_.time_step);
-}
-
-std::uint64_t World::form_necks(double max_gap) {
-  find_contacts(std::max(alert_distance(), max_gap));
-  const NeckEvents e = contacts_.update(candidates_, bodies_, settings_);
-  const std::uint64_t formed = e.formed + contacts_.form_necks_within(max_gap, bodies_, settings_);
-  run_.necks_formed += formed;
-  run_.necks_broken += e.broken;
-  return formed;
 }
 
 std::vector<ContactView> World::contacts() const {

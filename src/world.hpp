@@ -118,9 +118,10 @@ class World {
   void read_state(std::istream& in);
 
  private:
-  friend struct StepStages;            // step.cpp: the step, shared with World3
-  double alert_distance() const;       // global alert, 4 v_max Δt included (form_necks)
-  double base_alert_distance() const;  // max(alert_distance, 2 d_c): every pair below it
+  using SolverContextType = SolverContext;  // the solver context of this dimension (step.cpp)
+  friend struct StepStages;                 // step.cpp: the step, shared with World3
+  double alert_distance() const;            // global alert, 4 v_max Δt included (form_necks)
+  double base_alert_distance() const;       // max(alert_distance, 2 d_c): every pair below it
   void find_contacts(double alert);
   void find_contacts_per_pair(double alert);
   SolveStats solve_contacts();

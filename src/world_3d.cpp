@@ -96,18 +96,6 @@ void World3::set_velocity(BodyId b, Vec3 v, Vec3 w) {
   bodies_.velocity[b.index] = {v, w};
 }
 
-double World3::base_alert_distance() const {
-  double d_c = settings_.particle_material.cohesion_range;
-  for (const auto& info : bodies_.info) {
-    if (info.kind != BodyKind::disk) d_c = std::max(d_c, info.material.cohesion_range);
-  }
-  return std::max(settings_.alert_distance, 2.0 * d_c);  // necks stay candidates up to d_c
-}
-
-double World3::alert_distance() const {
-  return std::max(base_alert_distance(), 4.0 * max_speed(bodies_) * settings_.time_step);
-}
-
 void World3::find_contacts(double alert) {
   search_.find(bodies_, {alert, box_}, candidates_);
 }
@@ -134,36 +122,11 @@ void World3::move_bodies() {
   integrate_positions(bodies_, settings_, box_);
 }
 
-SolveStats World3::solve_contacts() {
-  SolverContext3 ctx{contacts_.rows(), bodies_.velocity, bodies_.mass,
-                     bodies_.pose,     settings_.solver, rng_};
-  return solve(ctx);
-}
-
-SolveStats World3::solve_around(std::span<const CandidatePair3> added) {
-  contacts_.gather_near(added, bodies_, near_);
-  SolverSettings near_settings = settings_.solver;
-  near_settings.law_residual = false;
-  SolverContext3 ctx{near_.rows, bodies_.velocity, bodies_.mass, bodies_.pose, near_settings, rng_};
-  const SolveStats stats = solve(ctx);
-  contacts_.scatter_near(near_);
-  return stats;
-}
-
 void World3::warm_start() {
   contacts_.warm_start(bodies_, settings_.solver.warm_start);
 }
 
 void World3::store_forces() {}
-
-std::uint64_t World3::form_necks(double max_gap) {
-  find_contacts(std::max(alert_distance(), max_gap));
-  const NeckEvents e = contacts_.update(candidates_, bodies_, settings_, box_);
-  const std::uint64_t formed = e.formed + contacts_.form_necks_within(max_gap, bodies_, settings_);
-  run_.necks_formed += formed;
-  run_.necks_broken += e.broken;
-  return formed;
-}
 
 std::vector<ContactView3> World3::contacts() const {
   std::vector<ContactView3> out;

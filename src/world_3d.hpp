@@ -84,7 +84,8 @@ class World3 {
   void set_profile(StepProfile* profile) { profile_ = profile; }
 
  private:
-  friend struct StepStages;  // step.cpp
+  using SolverContextType = SolverContext3;  // the solver context of this dimension (step.cpp)
+  friend struct StepStages;                  // step.cpp
   double alert_distance() const;
   double base_alert_distance() const;
   void find_contacts(double alert);

@@ -10,7 +10,7 @@ set(package_dir ${PROJECT_BINARY_DIR}/python/compacta)
 # NO_EXTRAS: no LTO and no stripping, the engine's code as the command line has it.
 # One file per concern (bindings.hpp lists them); compacta_module.cpp puts them together.
 pybind11_add_module(compacta_python NO_EXTRAS compacta_module.cpp settings_bindings.cpp
-                    world_bindings.cpp arrays.cpp run_bindings.cpp)
+                    world_bindings.cpp world3_bindings.cpp arrays.cpp run_bindings.cpp)
 set_target_properties(compacta_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${package_dir}

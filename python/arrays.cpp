@@ -1,6 +1,6 @@
-// compacta._core, the World's arrays: the state (positions, velocities, angles, radii, masses,
-// ...) as read-only numpy views of the engine's own arrays of structs, no copies; the contacts
-// of the last step as arrays (copies).
+// compacta._core, the World's and the World3's arrays: the state (positions, velocities, angles
+// or orientations, radii, masses, ...) as read-only numpy views of the engine's own arrays of
+// structs, no copies; the World's contacts of the last step as arrays (copies).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "world.hpp"
+#include "world_3d.hpp"
 
 namespace compacta::python {
 namespace {
@@ -163,6 +164,84 @@ void bind_world_arrays(py::module_& m, py::class_<World>& world) {
           },
           "BodyKind of each body as uint8 (0 disk, 1 wall, 2 piston), a view")
       .def("contacts", &contact_arrays, "the contacts of the last step (Contacts, copies)");
+}
+
+void bind_world3_arrays(py::class_<World3>& world) {
+  world
+      .def_property_readonly(
+          "spheres",
+          [](py::object self) {
+            const auto& s = self.cast<const World3&>().bodies().spheres;
+            return view(self, py::dtype::of<std::uint32_t>(), {static_cast<py::ssize_t>(s.size())},
+                        {sizeof(std::uint32_t)}, s.data());
+          },
+          "body indices of the spheres, ascending (uint32 view)")
+      .def_property_readonly(
+          "positions",
+          [](py::object self) {
+            const auto& p = self.cast<const World3&>().bodies().pose;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(p.size()), 3},
+                        {sizeof(BodyPose3), sizeof(double)}, p.empty() ? nullptr : &p[0].x);
+          },
+          "centres (planes: a point on the plane, the piston (0, y, 0)) [length], shape (bodies, "
+          "3), a view")
+      .def_property_readonly(
+          "orientations",
+          [](py::object self) {
+            const auto& p = self.cast<const World3&>().bodies().pose;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(p.size()), 4},
+                        {sizeof(BodyPose3), sizeof(double)}, p.empty() ? nullptr : &p[0].q);
+          },
+          "unit quaternions (w, x, y, z) [1], shape (bodies, 4), a view")
+      .def_property_readonly(
+          "velocities",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().velocity;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size()), 3},
+                        {sizeof(BodyVelocity3), sizeof(double)}, v.empty() ? nullptr : &v[0].v);
+          },
+          "velocities [length/time], shape (bodies, 3), a view")
+      .def_property_readonly(
+          "angular_velocities",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().velocity;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size()), 3},
+                        {sizeof(BodyVelocity3), sizeof(double)}, v.empty() ? nullptr : &v[0].w);
+          },
+          "angular velocities, world frame [1/time], shape (bodies, 3), a view")
+      .def_property_readonly(
+          "radii",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().mass;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size())},
+                        {sizeof(BodyMass3)}, v.empty() ? nullptr : &v[0].radius);
+          },
+          "radii [length] (0 for planes and the piston), shape (bodies,), a view")
+      .def_property_readonly(
+          "masses",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().info;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size())},
+                        {sizeof(BodyInfo3)}, v.empty() ? nullptr : &v[0].mass);
+          },
+          "masses [mass] (0 for planes), shape (bodies,), a view")
+      .def_property_readonly(
+          "inertias",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().info;
+            return view(self, py::dtype::of<double>(), {static_cast<py::ssize_t>(v.size())},
+                        {sizeof(BodyInfo3)}, v.empty() ? nullptr : &v[0].inertia);
+          },
+          "moments of inertia I = 2/5 m r^2 [mass length^2] (0 for planes), shape (bodies,), a "
+          "view")
+      .def_property_readonly(
+          "kinds",
+          [](py::object self) {
+            const auto& v = self.cast<const World3&>().bodies().info;
+            return view(self, py::dtype::of<std::uint8_t>(), {static_cast<py::ssize_t>(v.size())},
+                        {sizeof(BodyInfo3)}, v.empty() ? nullptr : &v[0].kind);
+          },
+          "BodyKind of each body as uint8 (0 disk: a sphere, 1 wall: a plane, 2 piston), a view");
 }
 
 }  // namespace compacta::python

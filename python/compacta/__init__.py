@@ -9,6 +9,14 @@ The engine::
     w.step(100)
     w.positions[d], w.contacts().force_n
 
+The 3D engine (y vertical, vectors as 3-tuples, orientations as quaternions (w, x, y, z))::
+
+    w3 = compacta.World3(compacta.WorldSettings(time_step=1e-3, gravity=(0.0, -1.0)), period_z=0)
+    w3.add_plane(point=(0, 0, 0), normal=(0, 1, 0))
+    s = w3.add_sphere(position=(0, 1, 0))
+    w3.step(100)
+    w3.positions[s], [c.force_n for c in w3.contacts()]
+
 The runs (the same code as ``compacta run``, the same bits)::
 
     s = compacta.load_scenario("examples/shock.toml")   # ScenarioError as `compacta check`
@@ -35,8 +43,10 @@ from ._core import *  # noqa: F401,F403
 from ._core import (  # noqa: F401
     __version__,
     BALLISTIC_SOLID_FRACTION,
+    ContactView3,
     Scenario,
     ScenarioError,
+    World3,
     _resume,
     _run,
 )

@@ -49,9 +49,6 @@ std::string refusal_3d(const Scenario& s) {
   if (s.packing.kind == PackingKind::fractal) {
     return "dimension = 3: packing.kind = \"fractal\" is not implemented in 3D (ballistic or file)";
   }
-  if (s.solver.method != SolverMethod::sequential) {
-    return "dimension = 3: only solver.method = \"sequential\" is implemented";
-  }
   if (s.solver.acceleration != SolverAcceleration::none) {
     return "dimension = 3: only solver.acceleration = \"none\" is implemented";
   }

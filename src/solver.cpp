@@ -16,6 +16,12 @@ SolveStats solve(SolverContext& ctx) {
 }
 
 SolveStats solve(SolverContext3& ctx) {
+  switch (ctx.settings.method) {
+    case SolverMethod::strips:
+      return solve_strips(ctx);
+    case SolverMethod::sequential:
+      break;
+  }
   return solve_sequential(ctx);
 }
 

@@ -55,8 +55,8 @@ using SolveFunction = SolveStats (*)(SolverContext&);
 
 // The solver that SolverSettings::method and ::acceleration name.
 SolveStats solve(SolverContext& ctx);
-// In 3D: the sequential sweep in every SweepOrder, without acceleration (World3 refuses the
-// others, docs/physics.md §7b).
+// In 3D: the sequential and the strip sweeps, without acceleration (World3 refuses it,
+// docs/physics.md §7b).
 SolveStats solve(SolverContext3& ctx);
 
 }  // namespace compacta

@@ -32,10 +32,6 @@ struct SequentialScratch {
   std::vector<std::uint32_t> order;  // visiting order of the packed rows (random and fixed)
 };
 
-// The packed row of a dimension's contact row (SolverRow, SolverRow3).
-template <class Context>
-using PackedRow = decltype(pack_row(std::declval<const typename Context::Row&>()));
-
 template <class Context>
 class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
  public:

@@ -40,8 +40,9 @@ constexpr int kPhases = 3;
 
 // Scratch kept from step to step by the thread that steps the World (no allocation in steady
 // state). It is rebuilt from the rows on every call: no result depends on what it held before.
+template <class Packed>
 struct Scratch {
-  std::vector<SolverRow> packed;
+  std::vector<Packed> packed;
   std::vector<std::uint8_t> state;
   std::vector<std::uint32_t> source;          // index in ctx.rows of each packed row
   std::vector<std::uint32_t> degree;          // per body
@@ -66,10 +67,13 @@ struct Scratch {
 bool fixed_body(const BodyMass& m) {
   return m.inv_mass.x == 0.0 && m.inv_mass.y == 0.0 && m.inv_inertia == 0.0;
 }
+bool fixed_body(const BodyMass3& m) {
+  return m.inv_mass == Vec3{} && m.inv_inertia == 0.0;
+}
 
-template <bool WriteI, bool Sums>
-SweepSums sweep_block(Scratch& s, const Block& b, bool backward, BodyVelocity* vel,
-                      const BodyMass* mass, double negligible, const FrozenBounds* frozen) {
+template <bool WriteI, bool Sums, class S, class Velocity, class Mass>
+SweepSums sweep_block(S& s, const Block& b, bool backward, Velocity* vel, const Mass* mass,
+                      double negligible, const FrozenBounds* frozen) {
   SweepSums sums;
   const auto visit = [&](std::uint32_t p) {
     update_row<WriteI, Sums>(s.packed[p], s.state[p], vel, mass, negligible, sums,
@@ -85,7 +89,8 @@ SweepSums sweep_block(Scratch& s, const Block& b, bool backward, BodyVelocity* v
 
 // Whether the strips of the last call still hold: the same pairs, in the same order, on
 // bodies of unchanged mobility. The strips are a function of these alone.
-bool same_graph(const SolverContext& ctx, Scratch& s) {
+template <class Context, class S>
+bool same_graph(const Context& ctx, S& s) {
   const auto nb = ctx.velocity.size();
   bool same = s.pairs.size() == ctx.rows.size() && s.fixed.size() == nb &&
               s.strip_rows == ctx.settings.strip_rows;
@@ -114,21 +119,22 @@ bool same_graph(const SolverContext& ctx, Scratch& s) {
 // so the even strips share no movable body with each other, nor do the odd ones: a sweep is
 // two phases of independent strips and a phase of hub rows. Nothing here depends on the
 // number of threads.
-void build_strips(const SolverContext& ctx, Scratch& s) {
+template <class Context, class S>
+void build_strips(const Context& ctx, S& s) {
   const auto m = static_cast<std::uint32_t>(ctx.rows.size());
   const auto nb = static_cast<std::uint32_t>(ctx.velocity.size());
   s.degree.assign(nb, 0);
-  for (const ContactRow& r : ctx.rows) {
+  for (const auto& r : ctx.rows) {
     ++s.degree[r.i];
     ++s.degree[r.j];
   }
-  const auto hub_row = [&](const ContactRow& r) {
+  const auto hub_row = [&](const auto& r) {
     return s.degree[r.j] > kHubDegree || s.fixed[r.j] != 0 ||
            (s.fixed[r.i] == 0 && s.degree[r.i] > kHubDegree);
   };
   // Adjacency (CSR) of the rows between two movable bodies, hub rows left out.
   s.adj_start.assign(nb + 1, 0);
-  for (const ContactRow& r : ctx.rows) {
+  for (const auto& r : ctx.rows) {
     if (hub_row(r) || s.fixed[r.i] != 0) continue;
     ++s.adj_start[r.i + 1];
     ++s.adj_start[r.j + 1];
@@ -138,7 +144,7 @@ void build_strips(const SolverContext& ctx, Scratch& s) {
   {
     std::vector<std::uint32_t>& fill = s.queue;  // reused before the BFS
     fill.assign(s.adj_start.begin(), s.adj_start.end() - 1);
-    for (const ContactRow& r : ctx.rows) {
+    for (const auto& r : ctx.rows) {
       if (hub_row(r) || s.fixed[r.i] != 0) continue;
       s.adj[fill[r.i]++] = r.j;
       s.adj[fill[r.j]++] = r.i;
@@ -169,7 +175,7 @@ void build_strips(const SolverContext& ctx, Scratch& s) {
   s.key_start.assign(levels + 1, 0);
   std::uint32_t graph_rows = 0;
   for (std::uint32_t k = 0; k < m; ++k) {
-    const ContactRow& r = ctx.rows[k];
+    const auto& r = ctx.rows[k];
     if (hub_row(r)) {
       s.key[k] = kNoLevel;
       continue;
@@ -200,7 +206,7 @@ void build_strips(const SolverContext& ctx, Scratch& s) {
   };
   const std::uint32_t hub_key = 2 * strips;
   for (std::uint32_t k = 0; k < m; ++k) {
-    const ContactRow& r = ctx.rows[k];
+    const auto& r = ctx.rows[k];
     s.key[k] = s.key[k] == kNoLevel
                    ? hub_key
                    : 2 * rank(s.strip_of_level[s.key[k]]) + (s.fixed[r.i] != 0 ? 1u : 0u);
@@ -238,30 +244,31 @@ void build_strips(const SolverContext& ctx, Scratch& s) {
   s.partial.resize(s.blocks.size());
 }
 
-void gather(const SolverContext& ctx, Scratch& s) {
+template <class Context, class S>
+void gather(const Context& ctx, S& s) {
   const auto m = s.source.size();
   s.packed.resize(m);
   s.state.resize(m);
   for (std::size_t p = 0; p < m; ++p) {
-    const ContactRow& r = ctx.rows[s.source[p]];
+    const auto& r = ctx.rows[s.source[p]];
     s.packed[p] = pack_row(r);
     s.state[p] = r.state;
   }
 }
 
-void scatter(SolverContext& ctx, const Scratch& s) {
+template <class Context, class S>
+void scatter(Context& ctx, const S& s) {
   for (std::size_t p = 0; p < s.source.size(); ++p) {
-    ContactRow& r = ctx.rows[s.source[p]];
-    r.pn = s.packed[p].pn;
-    r.pt = s.packed[p].pt;
-    r.pr = s.packed[p].pr;
+    auto& r = ctx.rows[s.source[p]];
+    unpack_row(s.packed[p], r);
     r.state = s.state[p];
   }
 }
 
 // The order of a sweep: the order of the three phases and the direction of the strips
 // (SweepOrder). Drawn by the thread that runs the step only.
-void draw_order(Rng& rng, Scratch& s) {
+template <class S>
+void draw_order(Rng& rng, S& s) {
   std::uint32_t order[kPhases] = {0, 1, 2};
   rng.shuffle(std::span<std::uint32_t>(order));
   std::copy(std::begin(order), std::end(order), s.phase_order);
@@ -271,9 +278,11 @@ void draw_order(Rng& rng, Scratch& s) {
 // One sweep: the phases one after the other, the strips of a phase shared among the threads.
 // Thread 0 runs the iteration (solver_sweep.cpp) and calls sweep(); the other threads wait at
 // the team's barrier for each sweep to begin.
-class StripSweep final : public Sweep {
+template <class Context>
+class StripSweep final : public BasicSweep<PackedRow<Context>> {
  public:
-  StripSweep(SolverContext& ctx, Scratch& s, int threads) : ctx_(ctx), s_(s), threads_(threads) {
+  using Packed = PackedRow<Context>;
+  StripSweep(Context& ctx, Scratch<Packed>& s, int threads) : ctx_(ctx), s_(s), threads_(threads) {
     if (ctx_.settings.order == SweepOrder::random_each_step) draw_order(ctx_.rng, s_);
     if (threads_ > 1) cut_phases();
   }
@@ -309,7 +318,7 @@ class StripSweep final : public Sweep {
     return total;
   }
 
-  std::span<SolverRow> rows() override { return s_.packed; }
+  std::span<Packed> rows() override { return s_.packed; }
   std::span<std::uint8_t> states() override { return s_.state; }
 
   // Workers (t ≥ 1): each sweep begins at a barrier; `stop` ends the solve.
@@ -374,11 +383,11 @@ class StripSweep final : public Sweep {
 
   void do_block(std::uint32_t b, bool backward) {
     const Block& block = s_.blocks[b];
-    BodyVelocity* vel = ctx_.velocity.data();
-    const BodyMass* mass = ctx_.mass.data();
+    auto* vel = ctx_.velocity.data();
+    const auto* mass = ctx_.mass.data();
     const double eps = negligible_;
     // Frozen friction bounds (the Tresca problem) per packed row, as in the sequential sweep.
-    const FrozenBounds* f = frozen.empty() ? nullptr : frozen.data();
+    const FrozenBounds* f = this->frozen.empty() ? nullptr : this->frozen.data();
     if (sums_) {
       s_.partial[b] = block.write_i
                           ? sweep_block<true, true>(s_, block, backward, vel, mass, eps, f)
@@ -390,8 +399,8 @@ class StripSweep final : public Sweep {
     }
   }
 
-  SolverContext& ctx_;
-  Scratch& s_;
+  Context& ctx_;
+  Scratch<Packed>& s_;
   int threads_ = 1;
   std::vector<std::uint32_t> cut_;
   double negligible_ = 0.0;
@@ -400,18 +409,17 @@ class StripSweep final : public Sweep {
   bool stop_ = false;
 };
 
-}  // namespace
-
-SolveStats solve_strips(SolverContext& ctx) {
+template <class Context>
+SolveStats solve_strips_any(Context& ctx) {
   if (ctx.rows.empty()) return {};
-  thread_local Scratch scratch;
+  thread_local Scratch<PackedRow<Context>> scratch;
   if (!same_graph(ctx, scratch)) build_strips(ctx, scratch);
   gather(ctx, scratch);
   const auto rows = static_cast<std::int64_t>(scratch.packed.size());
   const std::int64_t per_thread = std::max(1, ctx.settings.rows_per_thread);
   const int threads = static_cast<int>(
       std::clamp<std::int64_t>(rows / per_thread, 1, std::max(1, ctx.settings.threads)));
-  StripSweep sweep(ctx, scratch, threads);
+  StripSweep<Context> sweep(ctx, scratch, threads);
   SolveStats stats;
   if (threads == 1) {
     stats = iterate(sweep, ctx);
@@ -427,6 +435,16 @@ SolveStats solve_strips(SolverContext& ctx) {
   }
   scatter(ctx, scratch);
   return stats;
+}
+
+}  // namespace
+
+SolveStats solve_strips(SolverContext& ctx) {
+  return solve_strips_any(ctx);
+}
+
+SolveStats solve_strips(SolverContext3& ctx) {
+  return solve_strips_any(ctx);
 }
 
 }  // namespace compacta

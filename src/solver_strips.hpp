@@ -32,5 +32,6 @@ namespace compacta {
 
 // Gauss–Seidel in strips on SolverSettings::threads threads (thread_team.hpp).
 SolveStats solve_strips(SolverContext& ctx);
+SolveStats solve_strips(SolverContext3& ctx);
 
 }  // namespace compacta

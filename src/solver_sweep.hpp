@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 
 #include "solver.hpp"
 #include "solver_kernel.hpp"
@@ -28,6 +29,9 @@ class BasicSweep {
 };
 
 using Sweep = BasicSweep<SolverRow>;
+// The packed row of a dimension's contact row (SolverRow, SolverRow3).
+template <class Context>
+using PackedRow = decltype(pack_row(std::declval<const typename Context::Row&>()));
 using Sweep3 = BasicSweep<SolverRow3>;
 
 // Sweeps until the stopping rule holds or the cap (and accelerates them as the settings say).

@@ -13,8 +13,6 @@ World3::World3(const WorldSettings& settings, double period_z)
     : settings_(settings), rng_(settings.solver.seed) {
   validate(settings);
   require(period_z >= 0, "periodic L_z must be >= 0 (0: not periodic)");
-  require(settings.solver.method == SolverMethod::sequential,
-          "3D: only the sequential solver (solver.method = sequential) is implemented");
   require(settings.solver.acceleration == SolverAcceleration::none,
           "3D: no solver acceleration is implemented (solver.acceleration = none)");
   box_ = {settings.periodic_x, period_z > 0, settings.periodic_x ? settings.period_x : 0.0,

@@ -4,8 +4,8 @@
 // is the 2D step (step.cpp, the same stages in the same order) over the 3D stages; the contact
 // problem is solved by the same solver core (solver_kernel.hpp) with the 3D row.
 //
-// Not done yet in 3D (refused with std::invalid_argument): SolverMethod::strips and every
-// SolverAcceleration but none; checkpoints (write_state/read_state).
+// Not done yet in 3D: every SolverAcceleration but none (refused with std::invalid_argument);
+// checkpoints (write_state/read_state).
 #pragma once
 
 #include <cstdint>

@@ -101,9 +101,6 @@ TEST(Runner3D, WhatThreeDoesNotDoYetIsRefusedBeforeAFolderIsMade) {
     EXPECT_EQ(run_scenario(s, quiet_into(dir)), kRunBadInput) << name;
     EXPECT_FALSE(fs::exists(dir)) << name;
   };
-  Scenario strips = small_3d();
-  strips.solver.method = SolverMethod::strips;
-  refused(strips, "strips");
   Scenario anderson = small_3d();
   anderson.solver.acceleration = SolverAcceleration::anderson;
   refused(anderson, "anderson");

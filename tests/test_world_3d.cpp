@@ -870,13 +870,9 @@ TEST(World3Periodic, ImpactThroughTheSeamsIsTheInelasticOneInsideTheBox) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Solver methods not done in 3D are refused at construction.
-TEST(World3Settings, StripsAndAcceleratedSolversAreRefused) {
-  {
-    WorldSettings ws;
-    ws.solver.method = SolverMethod::strips;
-    EXPECT_THROW({ World3 w(ws); }, std::invalid_argument);
-  }
+// The accelerations are not done in 3D: refused at construction (the strip sweep is done:
+// tests/test_solver_3d.cpp).
+TEST(World3Settings, AcceleratedSolversAreRefused) {
   for (const SolverAcceleration acc :
        {SolverAcceleration::anderson, SolverAcceleration::tresca, SolverAcceleration::mprgp}) {
     WorldSettings ws;

@@ -207,11 +207,10 @@ class Momentum(unittest.TestCase):
 
 
 class Refusals(unittest.TestCase):
-    def test_strips_and_accelerated_solvers_are_refused(self):
+    def test_accelerated_solvers_are_refused(self):
         ws = compacta.WorldSettings()
         ws.solver.method = compacta.SolverMethod.strips
-        with self.assertRaises(ValueError):
-            compacta.World3(ws)
+        compacta.World3(ws)  # the strip sweep is done in 3D
         ws = compacta.WorldSettings()
         ws.solver.acceleration = compacta.SolverAcceleration.anderson
         with self.assertRaises(ValueError):

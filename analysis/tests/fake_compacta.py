@@ -10,7 +10,10 @@ checkpoint (exit 1, no summary), as a killed run would. Finished runs get a summ
 final solid fraction follows a known law, so that a study's analysis can be checked end to end:
 vmin: ν = ν_max = 0.84; shock: Ẽ = min(Ẽ_0, 0.05 σ̃^(−3/4)) with Ẽ_0 = ν_max/ν_0 − 1, ν_0 = 0.32;
 quasistatic: levels.csv with Ẽ = min(Ẽ_0, 0.05 σ̃^(−1/2)) and σ̃_x = 0.6 σ̃ at each level, and a
-series.csv whose dissipated energy is the piston work Σ σ̃ ΔV of the levels.
+series.csv whose dissipated energy is the piston work Σ σ̃ ΔV of the levels (3D runs,
+`dimension = 3`, have no energy books: their series.csv has the time alone). With
+FAKE_COMPACTA_TORQUE="a_r,a_o,a_ro", 3D shocks under rolling_law "load" end at
+ν − a_r μ_r − a_o μ_o − a_ro μ_r μ_o (μ_r, μ_o: particles.rolling_friction, torsion_friction).
 """
 
 import json
@@ -39,6 +42,13 @@ def finish(run_dir: Path, scenario: dict) -> None:
     sigma = float(defaults.get(scenario, "protocol.stress"))
     E0 = NU_MAX / NU0 - 1
     nu = NU_MAX if kind == "vmin" else NU_MAX / (1 + min(E0, A * sigma**-BETA))
+    torque = os.environ.get("FAKE_COMPACTA_TORQUE")
+    if (torque and kind == "shock" and defaults.get(scenario, "dimension") == 3
+            and defaults.get(scenario, "particles.rolling_law") == "load"):
+        a_r, a_o, a_ro = (float(x) for x in torque.split(","))
+        mu_r = float(defaults.get(scenario, "particles.rolling_friction"))
+        mu_o = float(defaults.get(scenario, "particles.torsion_friction"))
+        nu -= a_r * mu_r + a_o * mu_o + a_ro * mu_r * mu_o
     summary = {
         "status": "finished",
         "at_rest": True,
@@ -55,11 +65,11 @@ def finish(run_dir: Path, scenario: dict) -> None:
                   "sigma_tilde_applied": sigma, "dissipated_energy": 1.0},
     }
     if kind == "quasistatic":
-        write_levels(run_dir, protocol, summary)
+        write_levels(run_dir, protocol, summary, defaults.get(scenario, "dimension"))
     (run_dir / "summary.json").write_text(json.dumps(summary))
 
 
-def write_levels(run_dir: Path, protocol: dict, summary: dict) -> None:
+def write_levels(run_dir: Path, protocol: dict, summary: dict, dimension: int = 2) -> None:
     sc = {"protocol": protocol}
     n = int(defaults.get(sc, "protocol.levels"))
     s0 = float(defaults.get(sc, "protocol.stress_start"))
@@ -78,6 +88,8 @@ def write_levels(run_dir: Path, protocol: dict, summary: dict) -> None:
     (run_dir / "levels.csv").write_text(
         "level,sigma_tilde,time,nu,volume_excess,sigma_tilde_x,sigma_tilde_y,"
         "sigma_tilde_piston,z,z_no_rattlers,at_rest\n" + "\n".join(rows) + "\n")
+    if dimension == 3:
+        series = ["time"] + [line.split(",")[0] for line in series[1:]]
     (run_dir / "series.csv").write_text("\n".join(series) + "\n")
 
 

@@ -19,6 +19,9 @@ NAMES = {
     "rolling": "rolling",
     "piston": "piston",
     "crossover": "crossover",
+    "shock3d": "shock3d",
+    "quasistatic3d": "quasistatic3d",
+    "torque3d": "torque3d",
     "all": "suite",
 }
 

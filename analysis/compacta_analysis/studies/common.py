@@ -65,6 +65,12 @@ ROLLING_LAW = defaults.scenario("particles.rolling_law")
 # value compacta turns box.aspect_ratio into L_x with (0.33; the studies had 0.32 of their own
 # before 2026-12-17, docs/studies.md).
 NU_BALLISTIC = defaults.BALLISTIC_SOLID_FRACTION
+# The same for ballistic deposits of spheres (0.14, docs/formats.md "3D runs"): L_x = L_z from N
+# and box.aspect_ratio.
+NU_BALLISTIC_3D = float(defaults.CONSTANTS["ballistic_solid_fraction_3d"])
+# Torsion friction μ_o of the 3D studies (shock3d, quasistatic3d): μ_o = μ_r under the neck law,
+# whose neck strength bounds both moments alike (docs/physics.md §7b). compacta's default is 0.
+MU_O_3D = MU_R
 
 PHYSICS = {
     "particles": {
@@ -110,19 +116,39 @@ def rest_settings(sigma: float) -> dict[str, float]:
     }
 
 
-def ballistic(count: int, aspect_ratio: float, seed: int, mass_ratio: float) -> dict[str, Any]:
-    return {
+def ballistic(count: int, aspect_ratio: float, seed: int, mass_ratio: float,
+              dimension: int = 2, torsion_friction: float = MU_O_3D) -> dict[str, Any]:
+    """A ballistic deposit of N disks (dimension 2, the scenario of every 2D study, unchanged)
+    or of N spheres (dimension 3: `dimension = 3` and particles.torsion_friction μ_o, which 2D
+    scenarios do not carry)."""
+    sc: dict[str, Any] = {
         "seed": seed,
         "packing": {"kind": "ballistic", "count": count},
         "box": {"aspect_ratio": float(aspect_ratio)},
         "piston": {"mass_ratio": float(mass_ratio)},
     }
+    if dimension == 3:
+        sc = {"dimension": 3, **sc, "particles": {"torsion_friction": float(torsion_friction)}}
+    elif dimension != 2:
+        raise ValueError(f"dimension {dimension}: 2 or 3")
+    return sc
 
 
-def deposit_height(count: int, aspect_ratio: float, nu: float = NU_BALLISTIC) -> float:
-    """Height of a ballistic deposit of N unit disks with L_y/L_x = aspect_ratio."""
-    area = count * math.pi / nu
+def deposit_height(count: int, aspect_ratio: float, nu: float | None = None,
+                   dimension: int = 2) -> float:
+    """Height H = (L_y/L_x) L_x of a ballistic deposit of N unit disks (area N π/ν = L_x H) or,
+    in 3D, of N unit spheres (volume 4/3 π N/ν = L_x² H with L_z = L_x), ν the deposits' solid
+    fraction (NU_BALLISTIC, NU_BALLISTIC_3D)."""
+    if dimension == 3:
+        volume = count * 4.0 / 3.0 * math.pi / (NU_BALLISTIC_3D if nu is None else nu)
+        return aspect_ratio * (volume / aspect_ratio) ** (1.0 / 3.0)
+    area = count * math.pi / (NU_BALLISTIC if nu is None else nu)
     return math.sqrt(area * aspect_ratio)
+
+
+def particle_volume(count: int, dimension: int = 2) -> float:
+    """Σ of the particle areas (2D, N π) or volumes (3D, 4/3 π N) of N unit particles."""
+    return count * (4.0 / 3.0 * math.pi if dimension == 3 else math.pi)
 
 
 def shock(packing: dict[str, Any], sigma: float, max_time: float, dt0: float = DT0, **extra):

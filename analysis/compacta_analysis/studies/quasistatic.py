@@ -46,10 +46,18 @@ def settings(quick: bool, demo: bool = False) -> dict:
 
 
 def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
-    s = settings(quick, demo)
+    return specs_for(settings(quick, demo))
+
+
+def specs_for(s: dict, dimension: int = 2, solver: dict | None = None) -> list[RunSpec]:
+    """Per seed the quasi-static run `qs_s<seed>` with the levels of `s` (settings()) and the
+    V_min run `vmin_s<seed>` of the same packing, of disks (2D) or spheres (3D); `solver`
+    overrides the quasi-static run's Δt, ε (default SLOW_DT, SLOW_TOLERANCE)."""
     specs = []
+    solver = solver or {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE}
     for seed in s["seeds"]:
-        packing = common.ballistic(s["count"], s["aspect_ratio"], seed, s["mass_ratio"])
+        packing = common.ballistic(s["count"], s["aspect_ratio"], seed, s["mass_ratio"],
+                                   dimension=dimension)
         qs = scenario_toml.merge(
             common.PHYSICS,
             packing,
@@ -65,7 +73,7 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
                     "rest_time": 10.0,
                     **common.STUDY_BALANCE,
                 },
-                "solver": {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE},
+                "solver": dict(solver),
                 "output": {"series_interval": 1.0, "profile_interval": 0.0},
             },
         )
@@ -83,19 +91,20 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
     return specs
 
 
-def shock_reference(ctx: common.Context) -> dict | None:
-    """The shock study's summary: --shock DIR (run there first when it has none)."""
+def shock_reference(ctx: common.Context, study: str = "shock") -> dict | None:
+    """The summary of the shock study `study` (shock, shock3d) in --shock DIR (that study is
+    run there first when the folder has none)."""
     d = ctx.options.get("shock")
     if not d:
         return None
     d = Path(d)
     summary = common.read_study_summary(d)
-    if summary is None or summary.get("study") != "shock":
-        from . import shock
+    if summary is None or summary.get("study") != study:
+        from . import STUDIES
 
         sub = common.Context(d.resolve(), ctx.quick, ctx.jobs, ctx.compacta, {}, ctx.log,
                              ctx.analyse_only)
-        summary = shock.run(sub)
+        summary = STUDIES[study].run(sub)
     return summary
 
 
@@ -105,11 +114,18 @@ def run(ctx: common.Context) -> dict:
     return analyse(ctx, specs)
 
 
-def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
+def analyse(ctx: common.Context, specs: list[RunSpec] | None = None, *, s: dict | None = None,
+            dimension: int = 2, study: str = "quasistatic", shock_study: str = "shock",
+            title: str = "Quasi-static compaction (paper Secs. 7-8)", intro: str = "") -> dict:
+    """The analysis of a quasi-static study's runs (2D; 3D for quasistatic3d, whose runs have no
+    energy books: the energy comparison is left out there). `s`: the settings the specs were
+    made with; `shock_study`: the study that --shock DIR holds."""
     specs = specs or plan(ctx.quick, bool(ctx.options.get("demo")))
-    s = settings(ctx.quick, bool(ctx.options.get("demo")))
+    s = s or settings(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, specs)
-    rep = Report("Quasi-static compaction (paper Secs. 7-8)")
+    rep = Report(title)
+    if intro:
+        rep.add(intro, "")
     samples = []
     for seed in s["seeds"]:
         qs, vm = loaded.get(f"qs_s{seed}"), loaded.get(f"vmin_s{seed}")
@@ -138,10 +154,12 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
             sample["fit"] = fits.fit_above_crossover(lv["sigma_tilde"], E, E0)
         except ValueError as e:
             notes.append(f"seed {seed}: {e}")
-        # Dissipated energy at each level from the series (piston work − kinetic energy).
+        # Dissipated energy at each level from the series (piston work − kinetic energy); 3D
+        # runs have no energy books (docs/formats.md, "3D runs").
         ser = qs.series()
-        sample["dissipated"] = np.interp(lv["time"], ser["time"], ser["dissipated_energy"])
-        sample["V_min"] = qs.summary["particles"] * math.pi / nu_max
+        if "dissipated_energy" in ser:
+            sample["dissipated"] = np.interp(lv["time"], ser["time"], ser["dissipated_energy"])
+        sample["V_min"] = common.particle_volume(qs.summary["particles"], dimension) / nu_max
         samples.append(sample)
 
     fitted = [x for x in samples if x["fit"] is not None]
@@ -170,8 +188,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     levels_total = sum(len(x["sigma"]) for x in samples)
     levels_rest = int(sum(np.sum(x["at_rest"] > 0) for x in samples))
 
-    shock_summary = shock_reference(ctx)
-    figs = figures(ctx, samples, alpha, alpha_err, shock_summary)
+    shock_summary = shock_reference(ctx, shock_study)
+    figs = figures(ctx, samples, alpha, alpha_err, shock_summary, study)
 
     rep.add(
         f"{len(samples)} sample(s), N = {s['count']}, L_y/L_x = {s['aspect_ratio']:g}, "
@@ -195,7 +213,7 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
             "Quasi-static: Ẽ ~ σ̃^(−α) (Eq. 5)",
             "α ≈ 1/2 (implied by β ≈ 3/4; experiments)",
             f"α = {fmt(alpha, alpha_err)}",
-            "quasistatic_E_sigma",
+            f"{study}_E_sigma",
             verdict(alpha, alpha_err, 0.5, 0.05),
         )
     )
@@ -208,13 +226,14 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 "Front theory: β = α(1 + α) (Eq. 20)",
                 "β = α(1+α)",
                 f"α(1+α) = {fmt(beta_pred, beta_pred_err)} vs shock β = {fmt(b, be)}",
-                "quasistatic_E_sigma",
+                f"{study}_E_sigma",
                 verdict(beta_pred, math.hypot(beta_pred_err, be), b),
             )
         )
     # Energy: quasi-static dissipation (measured, Eq. 17) against shock dissipation to the same
     # Ẽ_2 (Eq. 16, with the shock law σ̃_1(Ẽ_2) when a shock study is given).
-    energy = energy_comparison(samples, shock_summary)
+    energy = energy_comparison(samples, shock_summary) if all(
+        "dissipated" in x for x in samples) else []
     if energy:
         rep.add(
             "Dissipated energy per V_min to reach Ẽ_2: the shock study's mean curve (Eq. 16, "
@@ -234,13 +253,13 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
                 "Shock compaction costs more energy than quasi-static (Eqs. 16-17)",
                 "E_shock > E_qs",
                 f"E_shock/E_qs = {', '.join(f'{r[3] / r[1]:.2g}' for r in energy if r[1] > 0)}",
-                "quasistatic_E_sigma",
+                f"{study}_E_sigma",
                 "agrees" if more else "disagrees",
                 "shock and quasi-static packings differ (same preparation)",
             )
         )
     summary = {
-        "study": "quasistatic",
+        "study": study,
         "quick": ctx.quick,
         "alpha": alpha,
         "alpha_err": alpha_err,
@@ -297,7 +316,8 @@ def energy_comparison(samples, shock_summary):
     return rows
 
 
-def figures(ctx, samples, alpha, alpha_err, shock_summary):
+def figures(ctx, samples, alpha, alpha_err, shock_summary, study="quasistatic"):
+    """<study>_E_sigma (Ẽ of the levels with the fits and the shock curve) and <study>_stresses."""
     out = []
     fig, ax = plots.new()
     ax.set_xscale("log")
@@ -325,8 +345,8 @@ def figures(ctx, samples, alpha, alpha_err, shock_summary):
     ax.set_ylabel("Ẽ")
     ax.set_title(f"quasi-static compaction, α = {fmt(alpha, alpha_err)}")
     ax.legend(fontsize=7)
-    plots.save(fig, ctx.out, "quasistatic_E_sigma")
-    out.append(("quasistatic_E_sigma", "Volume excess of the relaxed levels against the level stress."))
+    plots.save(fig, ctx.out, f"{study}_E_sigma")
+    out.append((f"{study}_E_sigma", "Volume excess of the relaxed levels against the level stress."))
 
     fig, ax = plots.new()
     ax.set_xscale("log")
@@ -337,6 +357,6 @@ def figures(ctx, samples, alpha, alpha_err, shock_summary):
     ax.set_xlabel("σ̃_y (relaxed level)")
     ax.set_ylabel("σ̃_x")
     ax.legend(fontsize=7)
-    plots.save(fig, ctx.out, "quasistatic_stresses")
-    out.append(("quasistatic_stresses", "Principal stresses of the relaxed levels."))
+    plots.save(fig, ctx.out, f"{study}_stresses")
+    out.append((f"{study}_stresses", "Principal stresses of the relaxed levels."))
     return out

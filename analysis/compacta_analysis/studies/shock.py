@@ -81,33 +81,41 @@ def plan(quick: bool, demo: bool = False) -> Plan:
         max_time[sy.name] = tmax
         for seed in seeds:
             packing = common.ballistic(sy.count, sy.aspect_ratio, seed, sy.mass_ratio)
-            meta = {"system": sy.name, "seed": seed}
-            for s in stresses:
-                specs.append(
-                    RunSpec(
-                        f"{sy.name}_s{seed}_{common.sigma_id(s)}",
-                        common.shock(packing, s, tmax),
-                        cost=sy.count * (1 + 0.3 * abs(math.log10(s))),
-                        meta={**meta, "kind": "shock", "sigma": s},
-                    )
-                )
-            specs.append(
-                RunSpec(
-                    f"{sy.name}_s{seed}_limit",
-                    common.infinite_stress_limit(packing, tmax),
-                    cost=sy.count * 1.5,
-                    meta={**meta, "kind": "limit"},
-                )
-            )
-            specs.append(
-                RunSpec(
-                    f"{sy.name}_s{seed}_vmin",
-                    common.vmin(packing, tmax),
-                    cost=sy.count * 3.0,
-                    meta={**meta, "kind": "vmin"},
-                )
-            )
+            specs += packing_specs(sy, seed, packing, stresses, tmax)
     return Plan(systems, seeds, stresses, max_time, specs)
+
+
+def packing_specs(sy: System, seed: int, packing: dict, stresses: list[float],
+                  tmax: float) -> list[RunSpec]:
+    """The runs of one packing: shocks at every σ̃, the σ̃ → ∞ limit and the V_min run, with the
+    ids `<system>_s<seed>_<σ̃ id>`, `…_limit`, `…_vmin` that curves() reads (2D and 3D)."""
+    meta = {"system": sy.name, "seed": seed}
+    specs = [
+        RunSpec(
+            f"{sy.name}_s{seed}_{common.sigma_id(s)}",
+            common.shock(packing, s, tmax),
+            cost=sy.count * (1 + 0.3 * abs(math.log10(s))),
+            meta={**meta, "kind": "shock", "sigma": s},
+        )
+        for s in stresses
+    ]
+    specs.append(
+        RunSpec(
+            f"{sy.name}_s{seed}_limit",
+            common.infinite_stress_limit(packing, tmax),
+            cost=sy.count * 1.5,
+            meta={**meta, "kind": "limit"},
+        )
+    )
+    specs.append(
+        RunSpec(
+            f"{sy.name}_s{seed}_vmin",
+            common.vmin(packing, tmax),
+            cost=sy.count * 3.0,
+            meta={**meta, "kind": "vmin"},
+        )
+    )
+    return specs
 
 
 @dataclass
@@ -234,16 +242,21 @@ def run(ctx: common.Context) -> dict:
     return analyse(ctx, p)
 
 
-def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
+def analyse(ctx: common.Context, p: Plan | None = None, *, study: str = "shock",
+            title: str = "Shock compaction of ballistic deposits (paper Fig. 6)",
+            paper_beta: str = "β ≈ 3/4", intro: str = "", extra=None) -> dict:
+    """The analysis of a shock study's runs (2D, and 3D for shock3d): `study` names the summary
+    and prefixes the figures; `paper_beta` is the paper's value in the β claim; `intro` a first
+    paragraph; extra(report, summary, loaded, plan) adds sections and claims before writing."""
     p = p or plan(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, p.specs)
     cs, more = curves(loaded, p)
     notes += more
-    rep = Report("Shock compaction of ballistic deposits (paper Fig. 6)")
+    rep = Report(title)
     if not cs:
         rep.add("No finished runs.", "", *[f"- {n}" for n in notes])
-        report_mod.write(ctx.out, rep, {"study": "shock", "notes": notes})
-        return {"study": "shock", "notes": notes}
+        report_mod.write(ctx.out, rep, {"study": study, "notes": notes})
+        return {"study": study, "notes": notes}
 
     total = combined_beta(cs)
     per_system = {}
@@ -287,13 +300,15 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     except ValueError as e:
         notes.append(f"broken power law not fitted: {e}")
 
-    figs = figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset)
+    figs = figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study)
     # The other features of Fig. 6 per packing (rolling.features): plateau extent and floor.
     feats = [rolling.features(c.sigma, c.E, c.E0, c.E_limit) for c in cs]
     plateau_dec = fits.mean_sd_sem([f["plateau_decades"] for f in feats])
     plateau_n = sum(f["plateau"] for f in feats)
 
     # ---- report ----------------------------------------------------------------------------
+    if intro:
+        rep.add(intro, "")
     rep.add(
         "Ẽ = ν_max/ν − 1 (Eq. 2) after shock compaction at the piston stress σ̃ = σ r/F_c, "
         "each packing with the ν_max of its own V_min run (cohesion and rolling friction off). "
@@ -389,9 +404,9 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
     rep.claim(
         Claim(
             "Shock compaction: Ẽ ~ σ̃^(−β) above a crossover (Eq. 4)",
-            "β ≈ 3/4",
+            paper_beta,
             f"β = {fmt(total['beta'], total['beta_err'])} over ≥ {fit_decades:.2g} decades",
-            "shock_fig6",
+            f"{study}_fig6",
             beta_verdict,
             "paper's ≈ taken as ± 0.05",
         )
@@ -404,7 +419,7 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
             f"plateau over {fmt(plateau_dec[0], plateau_dec[2])} decades from σ̃ = {lowest:.2g} "
             f"(|Ẽ/Ẽ_0 − 1| ≤ {rolling.PLATEAU_TOL:g}); {plateau_n} of {len(feats)} packings ≥ "
             f"{rolling.PLATEAU_DECADES:g} decade; σ̃_c = {total['sigma_crossover']:.2g}",
-            "shock_fig6",
+            f"{study}_fig6",
             "agrees" if plateau_n == len(feats) else
             ("partly" if plateau_n else "disagrees"),
             "a plateau counts when it spans ≥ 1 decade",
@@ -415,7 +430,7 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
             "Ẽ vanishes at high stress (Fig. 6; Fig. 9: the shock comes down to V_min)",
             "Ẽ → 0",
             f"σ̃ → ∞ run: Ẽ_∞ = {fmt(E_lim[0], E_lim[2])}",
-            "shock_fig6",
+            f"{study}_fig6",
             verdict(E_lim[0], E_lim[2], 0.0, rolling.RESOLUTION),
             f"0 within ± {rolling.RESOLUTION:g} (resolution of ν at high stress)",
         )
@@ -436,12 +451,12 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
                 f"β per system {', '.join(f'{b:.2f}' for b in vals)} (χ² = {chi2:.1f} for "
                 f"{len(vals) - 1} dof); Ẽ between systems varies by ×{between:.2f} at fixed σ̃, "
                 f"by ×{over:.1f} over the fit range",
-                "shock_fig6",
+                f"{study}_fig6",
                 "agrees" if weak else "disagrees",
             )
         )
     summary = {
-        "study": "shock",
+        "study": study,
         "quick": ctx.quick,
         "demo": bool(ctx.options.get("demo")),
         "beta_fit_decades_min": fit_decades,
@@ -488,6 +503,8 @@ def analyse(ctx: common.Context, p: Plan | None = None) -> dict:
         "balance": balance,
         "notes": notes,
     }
+    if extra is not None:
+        extra(rep, summary, loaded, p)
     report_mod.write(ctx.out, rep, summary)
     return summary
 
@@ -513,7 +530,8 @@ def system_spread(cs: list[Curve], p: Plan) -> tuple[float, float]:
     return (float(np.median(ratios)) if ratios else math.nan), over
 
 
-def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset):
+def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study="shock"):
+    """The figures <study>_fig6, <study>_scaling, <study>_local_slope (study: shock, shock3d)."""
     out = []
     # Fig. 6: Ẽ vs σ̃ for the four systems, fitted lines with the exponent in the legend.
     fig, ax = plots.new()
@@ -553,8 +571,8 @@ def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset):
     ax.set_ylabel("Ẽ = ν_max/ν − 1")
     ax.set_title(f"shock compaction, β = {fmt(total['beta'], total['beta_err'])}")
     ax.legend(fontsize=6)
-    plots.save(fig, ctx.out, "shock_fig6")
-    out.append(("shock_fig6", "Final volume excess against the piston stress (paper Fig. 6); "
+    plots.save(fig, ctx.out, f"{study}_fig6")
+    out.append((f"{study}_fig6", "Final volume excess against the piston stress (paper Fig. 6); "
                 "open markers: runs stopped at max_time; dotted: mean crossover stress."))
 
     # Scaling plot: Ẽ/Ẽ_0 against σ̃/σ̃_c for every packing.
@@ -579,8 +597,8 @@ def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset):
     ax.set_ylabel("Ẽ / Ẽ_0")
     ax.set_title("crossover scaling (outlook of the paper)")
     ax.legend(fontsize=7)
-    plots.save(fig, ctx.out, "shock_scaling")
-    out.append(("shock_scaling", "Every packing rescaled by its plateau Ẽ_0 and crossover σ̃_c."))
+    plots.save(fig, ctx.out, f"{study}_scaling")
+    out.append((f"{study}_scaling", "Every packing rescaled by its plateau Ẽ_0 and crossover σ̃_c."))
 
     # Local slope of the mean curve, with the fitted β and the paper's 3/4.
     if local:
@@ -597,6 +615,6 @@ def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset):
         ax.set_xlabel("σ̃")
         ax.set_ylabel("local exponent")
         ax.legend(fontsize=7)
-        plots.save(fig, ctx.out, "shock_local_slope")
-        out.append(("shock_local_slope", "Local exponent of the mean Ẽ(σ̃): a power law is a plateau."))
+        plots.save(fig, ctx.out, f"{study}_local_slope")
+        out.append((f"{study}_local_slope", "Local exponent of the mean Ẽ(σ̃): a power law is a plateau."))
     return out

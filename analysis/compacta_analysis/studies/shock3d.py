@@ -1,0 +1,140 @@
+"""Shock compaction of 3D ballistic deposits of spheres (issue 14, point 6; paper Sec. 3, Eq. 4).
+
+The 3D counterpart of the shock study: per packing (seed) a V_min run (ν_max), shocks at σ̃ =
+σ r²/F_c log-spaced across the crossover (10⁻²…10², 2 per decade) and the σ̃ → ∞ limit; Ẽ(σ̃) =
+ν_max/ν − 1 (Eq. 2), its plateau Ẽ_0 and β of Ẽ ~ σ̃^(−β) above the crossover (Eq. 4) by the
+2D study's fit (fits.fit_above_crossover, shock.combined_beta: mean over seeds ± standard error
+⊕ fit-range spread). The planning, the curves, the fits, the report and the figures are the
+shock study's (shock.packing_specs, shock.analyse); this module adds the 3D packing and a
+convergence check.
+
+Numerics: Δt(σ̃) = common.time_step, ε = 10⁻³ (the scenario default), rest rule and time limits
+as in 2D. Convergence is checked at σ̃ = 10⁻¹ and 10 (on both sides of the crossover) by
+repeating every seed's shock with Δt/2 and with ε/10: the change of ν, paired by seed, must stay
+within the seed-to-seed standard deviation of ν (convergence_checks).
+
+Physics: μ = 0.3, μ_r = μ_o = 1 under the neck law (common.MU_O_3D), F_c = 1, d_c = 10⁻³ r.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import fits, scenario_toml
+from ..report import Claim, fmt
+from ..runs import RunSpec
+from . import common, shock
+
+SYSTEM = shock.System("3D", 400, 1.0, 0.5)
+QUICK_SYSTEM = shock.System("3D", 40, 1.0, 0.5)
+CONVERGENCE_STRESSES = [0.1, 10.0]
+# (variant name, factor on Δt, factor on ε)
+VARIANTS = [("dt0.5", 0.5, 1.0), ("eps0.1", 1.0, 0.1)]
+PAPER_BETA = "β ≈ 3/4 (2D; Eq. 20 with the 3D experiments' α ≈ 1/2 gives 3/4 too)"
+
+
+def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no demo size)
+    """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-3, σ̃ = 10⁻²…10² at 2
+    per decade (about 25 CPU-minutes on this machine); quick: N = 40, 2 seeds, 1 per decade."""
+    sy = QUICK_SYSTEM if quick else SYSTEM
+    seeds = [1, 2] if quick else [1, 2, 3]
+    stresses = common.log_spaced(-2, 2, 1 if quick else 2)
+    h = common.deposit_height(sy.count, sy.aspect_ratio, dimension=3)
+    tmax = max(300.0, 15.0 * h) if quick else 40.0 * h
+    specs = []
+    for seed in seeds:
+        packing = common.ballistic(sy.count, sy.aspect_ratio, seed, sy.mass_ratio, dimension=3)
+        specs += shock.packing_specs(sy, seed, packing, stresses, tmax)
+        specs += convergence_specs(sy, seed, packing, tmax)
+    return shock.Plan([sy], seeds, stresses, {sy.name: tmax}, specs)
+
+
+def convergence_specs(sy: shock.System, seed: int, packing: dict, tmax: float) -> list[RunSpec]:
+    """The shocks at CONVERGENCE_STRESSES again with Δt/2 and with ε/10."""
+    out = []
+    for s in CONVERGENCE_STRESSES:
+        for name, fdt, feps in VARIANTS:
+            sc = scenario_toml.merge(
+                common.shock(packing, s, tmax),
+                {"solver": {"time_step": fdt * common.time_step(s),
+                            "tolerance": feps * common.TOLERANCE}})
+            out.append(RunSpec(f"{sy.name}_s{seed}_{common.sigma_id(s)}_{name}", sc,
+                               cost=sy.count * (1 + 0.3 * abs(math.log10(s))) / (fdt * feps**0.3),
+                               meta={"system": sy.name, "seed": seed, "kind": "convergence",
+                                     "sigma": s, "variant": name}))
+    return out
+
+
+def paired_change(base: dict[int, float], other: dict[int, float]) -> dict[str, float]:
+    """Change of ν from the default numerics to a variant, paired by seed (same packing): mean ±
+    standard error of the differences, their largest magnitude, and the seed-to-seed standard
+    deviation of ν at the default numerics. `converged`: |mean| ≤ seed sd and every paired
+    change within 2 seed sd (the variant moves ν less than a change of packing does)."""
+    seeds = sorted(set(base) & set(other))
+    d = [other[k] - base[k] for k in seeds]
+    mean, sd, sem = fits.mean_sd_sem(d)
+    _, seed_sd, _ = fits.mean_sd_sem([base[k] for k in sorted(base)])
+    worst = max((abs(x) for x in d), default=math.nan)
+    ok = bool(d) and np.isfinite(seed_sd) and abs(mean) <= seed_sd and worst <= 2 * seed_sd
+    return {"pairs": len(d), "change": mean, "change_sem": sem, "change_max": worst,
+            "seed_sd": seed_sd, "converged": ok}
+
+
+def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dict]:
+    """One paired_change per (convergence stress, variant)."""
+    sy = p.systems[0]
+    rows = []
+    for s in CONVERGENCE_STRESSES:
+        sid = common.sigma_id(s)
+        base = {k: loaded[i].nu for k in p.seeds if (i := f"{sy.name}_s{k}_{sid}") in loaded}
+        for name, fdt, feps in VARIANTS:
+            other = {k: loaded[i].nu for k in p.seeds
+                     if (i := f"{sy.name}_s{k}_{sid}_{name}") in loaded}
+            rows.append({"sigma": s, "variant": name, "dt": fdt * common.time_step(s),
+                         "eps": feps * common.TOLERANCE, **paired_change(base, other)})
+    return rows
+
+
+def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.Plan) -> None:
+    """Report section and claim of the Δt/2, ε/10 check (shock.analyse's `extra` hook)."""
+    rows = convergence_checks(loaded, p)
+    summary["convergence"] = rows
+    rep.add("## Convergence (Δt/2, ε/10)", "",
+            "Each seed's shock at the stresses below repeated with half the time step and with "
+            "a tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
+            "against the seed-to-seed standard deviation of ν at the default numerics.", "")
+    rep.table(["σ̃", "variant", "Δt", "ε", "seeds", "Δν (mean ± s.e.)", "max |Δν|",
+               "seed sd of ν", "within seed spread"],
+              [[f"{r['sigma']:g}", r["variant"], f"{r['dt']:.3g}", f"{r['eps']:g}", r["pairs"],
+                fmt(r["change"], r["change_sem"]), f"{r['change_max']:.2g}",
+                f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no"] for r in rows])
+    measured = [r for r in rows if r["pairs"]]
+    worst = max(measured, key=lambda r: abs(r["change"]), default=None)
+    rep.claim(Claim(
+        "3D shocks converged in Δt and ε (PHYSICS.md §5)", "required",
+        (f"largest mean Δν {fmt(worst['change'], worst['change_sem'])} ({worst['variant']}, "
+         f"σ̃ = {worst['sigma']:g}) against a seed sd of {worst['seed_sd']:.2g}") if worst
+        else "n/a",
+        "shock3d_fig6",
+        ("agrees" if all(r["converged"] for r in measured) else "disagrees") if measured
+        else "not measured",
+        "converged: |mean Δν| ≤ seed sd of ν and every paired |Δν| ≤ 2 seed sd"))
+
+
+def run(ctx: common.Context) -> dict:
+    p = plan(ctx.quick)
+    ctx.execute(p.specs, "shock3d")
+    return analyse(ctx, p)
+
+
+def analyse(ctx: common.Context, p: shock.Plan | None = None) -> dict:
+    p = p or plan(ctx.quick)
+    return shock.analyse(
+        ctx, p, study="shock3d",
+        title="Shock compaction of 3D ballistic deposits of spheres (issue 14; paper Eq. 4)",
+        paper_beta=PAPER_BETA, extra=add_convergence,
+        intro=(f"Spheres, {p.systems[0].label()}, L_z = L_x, seeds {p.seeds}; σ̃ = σ r²/F_c; "
+               f"μ = {common.MU:g}, μ_r = μ_o = {common.MU_O_3D:g} ({common.ROLLING_LAW} law); "
+               f"max_time {p.max_time[p.systems[0].name]:.0f}."))

@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
   auto* study = app.add_subcommand(
       "study",
       "run a study of the paper (shock, quasistatic, strain, vmin, front, fractal, laws, "
-      "convergence) and write its data, figures and report; see docs/studies.md");
+      "convergence, ...; in 3D shock3d, quasistatic3d, torque3d) and write its data, figures and "
+      "report; see docs/studies.md and `python3 -m compacta_analysis list`");
   // Everything after `study` goes to the analysis package unchanged and in order (a
   // positional option here would take the name and reorder it behind the flags).
   study->prefix_command();

@@ -82,6 +82,13 @@ TEST_F(AnalysisPackage, CrossoverStudyCollapsesCurvesOfOneScalingFunction) {
   EXPECT_EQ(run_python_unit_tests("test_crossover.py"), 0);
 }
 
+// The 3D studies (issue 14, point 6): their plans are 3D scenarios with the 2D studies'
+// numerics, the 2D scenarios carry no 3D key, and shock3d, quasistatic3d and torque3d recover
+// the fake compacta's laws (β = 3/4, α = 1/2, additive and non-additive torque effects).
+TEST_F(AnalysisPackage, ThreeDimensionalStudiesPlanAndRecoverTheFakeLaws) {
+  EXPECT_EQ(run_python_unit_tests("test_studies_3d.py"), 0);
+}
+
 // `compacta study NAME --out DIR ...` hands its words to the analysis package unchanged and in
 // order (an earlier command line put the name behind the flags). --analyse-only on an empty
 // folder runs nothing and writes the (empty) report; an unknown name is refused by name.

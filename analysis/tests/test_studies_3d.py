@@ -41,11 +41,11 @@ class Plans(unittest.TestCase):
         p = shock3d.plan(quick=False)
         self.assertEqual((p.systems[0].count, p.seeds), (400, [1, 2, 3]))
         self.assertEqual([round(math.log10(s), 6) for s in p.stresses],
-                         [-2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
+                         [-4, -3.5, -3, -2.5, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
         ids = [s.id for s in p.specs]
         self.assertEqual(len(ids), len(set(ids)))
-        # per seed: 9 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10)
-        self.assertEqual(len(ids), 3 * (9 + 2 + 4))
+        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10)
+        self.assertEqual(len(ids), 3 * (13 + 2 + 4))
         for spec in p.specs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "particles.torsion_friction"), common.MU_O_3D)

@@ -244,10 +244,12 @@ def run(ctx: common.Context) -> dict:
 
 def analyse(ctx: common.Context, p: Plan | None = None, *, study: str = "shock",
             title: str = "Shock compaction of ballistic deposits (paper Fig. 6)",
-            paper_beta: str = "β ≈ 3/4", intro: str = "", extra=None) -> dict:
+            paper_beta: str = "β ≈ 3/4", intro: str = "", extra=None,
+            stress: str = "σ̃ = σ r/F_c") -> dict:
     """The analysis of a shock study's runs (2D, and 3D for shock3d): `study` names the summary
     and prefixes the figures; `paper_beta` is the paper's value in the β claim; `intro` a first
-    paragraph; extra(report, summary, loaded, plan) adds sections and claims before writing."""
+    paragraph; extra(report, summary, loaded, plan) adds sections and claims before writing;
+    `stress` the definition of σ̃ (2D σ r/F_c, 3D σ r²/F_c) in the text and the figure."""
     p = p or plan(ctx.quick, bool(ctx.options.get("demo")))
     loaded, notes = common.load(ctx, p.specs)
     cs, more = curves(loaded, p)
@@ -300,7 +302,7 @@ def analyse(ctx: common.Context, p: Plan | None = None, *, study: str = "shock",
     except ValueError as e:
         notes.append(f"broken power law not fitted: {e}")
 
-    figs = figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study)
+    figs = figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study, stress)
     # The other features of Fig. 6 per packing (rolling.features): plateau extent and floor.
     feats = [rolling.features(c.sigma, c.E, c.E0, c.E_limit) for c in cs]
     plateau_dec = fits.mean_sd_sem([f["plateau_decades"] for f in feats])
@@ -310,7 +312,7 @@ def analyse(ctx: common.Context, p: Plan | None = None, *, study: str = "shock",
     if intro:
         rep.add(intro, "")
     rep.add(
-        "Ẽ = ν_max/ν − 1 (Eq. 2) after shock compaction at the piston stress σ̃ = σ r/F_c, "
+        f"Ẽ = ν_max/ν − 1 (Eq. 2) after shock compaction at the piston stress {stress}, "
         "each packing with the ν_max of its own V_min run (cohesion and rolling friction off). "
         "Fit range: the stresses at which Ẽ ≤ Ẽ_0/2 (and all higher ones); crossover σ̃_c: "
         "where the fitted power law meets the packing's own plateau Ẽ_0 = ν_max/ν_0 − 1. "
@@ -530,7 +532,8 @@ def system_spread(cs: list[Curve], p: Plan) -> tuple[float, float]:
     return (float(np.median(ratios)) if ratios else math.nan), over
 
 
-def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study="shock"):
+def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study="shock",
+            stress="σ̃ = σ r/F_c"):
     """The figures <study>_fig6, <study>_scaling, <study>_local_slope (study: shock, shock3d)."""
     out = []
     # Fig. 6: Ẽ vs σ̃ for the four systems, fitted lines with the exponent in the legend.
@@ -567,7 +570,7 @@ def figures(ctx, p, cs, total, per_system, sig, Em, Ee, local, offset, study="sh
             total["sigma_crossover"]
         ) else 0
         plots.slope_guide(ax, sig[good][max(k, 0)], Em[good][max(k, 0)], -0.75, 3, "slope −3/4 (paper)")
-    ax.set_xlabel("σ̃ = σ r / F_c")
+    ax.set_xlabel(stress.replace("σ r/", "σ r / ").replace("σ r²/", "σ r² / "))
     ax.set_ylabel("Ẽ = ν_max/ν − 1")
     ax.set_title(f"shock compaction, β = {fmt(total['beta'], total['beta_err'])}")
     ax.legend(fontsize=6)

@@ -1,7 +1,8 @@
 """Shock compaction of 3D ballistic deposits of spheres (issue 14, point 6; paper Sec. 3, Eq. 4).
 
 The 3D counterpart of the shock study: per packing (seed) a V_min run (ν_max), shocks at σ̃ =
-σ r²/F_c log-spaced across the crossover (10⁻²…10², 2 per decade) and the σ̃ → ∞ limit; Ẽ(σ̃) =
+σ r²/F_c log-spaced across the crossover (10⁻⁴…10², 2 per decade: the loose 3D deposits, ν_0 ≈
+0.11, are compacted to Ẽ < Ẽ_0/2 already at σ̃ = 10⁻², so the plateau lies below) and the σ̃ → ∞ limit; Ẽ(σ̃) =
 ν_max/ν − 1 (Eq. 2), its plateau Ẽ_0 and β of Ẽ ~ σ̃^(−β) above the crossover (Eq. 4) by the
 2D study's fit (fits.fit_above_crossover, shock.combined_beta: mean over seeds ± standard error
 ⊕ fit-range spread). The planning, the curves, the fits, the report and the figures are the
@@ -36,11 +37,12 @@ PAPER_BETA = "β ≈ 3/4 (2D; Eq. 20 with the 3D experiments' α ≈ 1/2 gives 3
 
 
 def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no demo size)
-    """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-3, σ̃ = 10⁻²…10² at 2
-    per decade (about 25 CPU-minutes on this machine); quick: N = 40, 2 seeds, 1 per decade."""
+    """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-3, σ̃ = 10⁻⁴…10² at 2
+    per decade (about 1 CPU-hour on this machine); quick: N = 40, 2 seeds, 10⁻²…10², 1 per
+    decade."""
     sy = QUICK_SYSTEM if quick else SYSTEM
     seeds = [1, 2] if quick else [1, 2, 3]
-    stresses = common.log_spaced(-2, 2, 1 if quick else 2)
+    stresses = common.log_spaced(-2, 2, 1) if quick else common.log_spaced(-4, 2, 2)
     h = common.deposit_height(sy.count, sy.aspect_ratio, dimension=3)
     tmax = max(300.0, 15.0 * h) if quick else 40.0 * h
     specs = []
@@ -82,9 +84,21 @@ def paired_change(base: dict[int, float], other: dict[int, float]) -> dict[str, 
             "seed_sd": seed_sd, "converged": ok}
 
 
+def relative_change_E(base: dict[int, float], other: dict[int, float],
+                      nu_max: dict[int, float]) -> tuple[float, float]:
+    """Mean ± s.e. over seeds of Ẽ_variant/Ẽ_default − 1 (Ẽ = ν_max/ν − 1 with the seed's own
+    ν_max): what a change of ν means for the quantity that β is fitted to."""
+    seeds = sorted(set(base) & set(other) & set(nu_max))
+    r = [(nu_max[k] / other[k] - 1) / (nu_max[k] / base[k] - 1) - 1 for k in seeds]
+    m, _, sem = fits.mean_sd_sem(r)
+    return m, sem
+
+
 def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dict]:
-    """One paired_change per (convergence stress, variant)."""
+    """One paired_change per (convergence stress, variant), with the relative change of Ẽ."""
     sy = p.systems[0]
+    nu_max = {k: float(r.summary["final"].get("nu_max") or r.nu) for k in p.seeds
+              if (r := loaded.get(f"{sy.name}_s{k}_vmin")) is not None}
     rows = []
     for s in CONVERGENCE_STRESSES:
         sid = common.sigma_id(s)
@@ -92,8 +106,10 @@ def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dic
         for name, fdt, feps in VARIANTS:
             other = {k: loaded[i].nu for k in p.seeds
                      if (i := f"{sy.name}_s{k}_{sid}_{name}") in loaded}
+            rel, rel_sem = relative_change_E(base, other, nu_max)
             rows.append({"sigma": s, "variant": name, "dt": fdt * common.time_step(s),
-                         "eps": feps * common.TOLERANCE, **paired_change(base, other)})
+                         "eps": feps * common.TOLERANCE, **paired_change(base, other),
+                         "E_relative_change": rel, "E_relative_change_sem": rel_sem})
     return rows
 
 
@@ -106,10 +122,11 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
             "a tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
             "against the seed-to-seed standard deviation of ν at the default numerics.", "")
     rep.table(["σ̃", "variant", "Δt", "ε", "seeds", "Δν (mean ± s.e.)", "max |Δν|",
-               "seed sd of ν", "within seed spread"],
+               "seed sd of ν", "within seed spread", "Ẽ_variant/Ẽ − 1"],
               [[f"{r['sigma']:g}", r["variant"], f"{r['dt']:.3g}", f"{r['eps']:g}", r["pairs"],
                 fmt(r["change"], r["change_sem"]), f"{r['change_max']:.2g}",
-                f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no"] for r in rows])
+                f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no",
+                fmt(r["E_relative_change"], r["E_relative_change_sem"])] for r in rows])
     measured = [r for r in rows if r["pairs"]]
     worst = max(measured, key=lambda r: abs(r["change"]), default=None)
     rep.claim(Claim(
@@ -134,7 +151,7 @@ def analyse(ctx: common.Context, p: shock.Plan | None = None) -> dict:
     return shock.analyse(
         ctx, p, study="shock3d",
         title="Shock compaction of 3D ballistic deposits of spheres (issue 14; paper Eq. 4)",
-        paper_beta=PAPER_BETA, extra=add_convergence,
+        paper_beta=PAPER_BETA, extra=add_convergence, stress="σ̃ = σ r²/F_c",
         intro=(f"Spheres, {p.systems[0].label()}, L_z = L_x, seeds {p.seeds}; σ̃ = σ r²/F_c; "
                f"μ = {common.MU:g}, μ_r = μ_o = {common.MU_O_3D:g} ({common.ROLLING_LAW} law); "
                f"max_time {p.max_time[p.systems[0].name]:.0f}."))

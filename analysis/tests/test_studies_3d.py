@@ -39,13 +39,13 @@ class Plans(unittest.TestCase):
 
     def test_shock3d_plan(self):
         p = shock3d.plan(quick=False)
-        self.assertEqual((p.systems[0].count, p.seeds), (400, [1, 2, 3]))
+        self.assertEqual((p.systems[0].count, p.seeds), (400, [1, 2, 3, 4, 5]))
         self.assertEqual([round(math.log10(s), 6) for s in p.stresses],
                          [-4, -3.5, -3, -2.5, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
         ids = [s.id for s in p.specs]
         self.assertEqual(len(ids), len(set(ids)))
-        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10)
-        self.assertEqual(len(ids), 3 * (13 + 2 + 4))
+        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, Δt/4, ε/10)
+        self.assertEqual(len(ids), 5 * (13 + 2 + 6))
         for spec in p.specs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "particles.torsion_friction"), common.MU_O_3D)
@@ -58,12 +58,13 @@ class Plans(unittest.TestCase):
                 s, v = spec.meta["sigma"], spec.meta["variant"]
                 dt, eps = get(spec, "solver.time_step"), get(spec, "solver.tolerance")
                 want = {"dt0.5": (0.5 * common.time_step(s), common.TOLERANCE),
+                        "dt0.25": (0.25 * common.time_step(s), common.TOLERANCE),
                         "eps0.1": (common.time_step(s), 0.1 * common.TOLERANCE)}[v]
                 self.assertAlmostEqual(dt, want[0])
                 self.assertAlmostEqual(eps, want[1])
         conv = {(s.meta["seed"], s.meta["sigma"], s.meta["variant"]) for s in p.specs
                 if s.meta["kind"] == "convergence"}
-        self.assertEqual(len(conv), 3 * len(shock3d.CONVERGENCE_STRESSES) * 2)
+        self.assertEqual(len(conv), 5 * len(shock3d.CONVERGENCE_STRESSES) * 3)
 
     def test_3d_deposit_height(self):
         # L_x = L_z = H for L_y/L_x = 1: H³ = 4/3 π N / ν_b.
@@ -89,7 +90,7 @@ class Plans(unittest.TestCase):
         grid = {(get(s, "particles.rolling_friction"), get(s, "particles.torsion_friction"),
                  s.meta["seed"]) for s in specs}
         self.assertEqual(len(grid), len(specs))
-        self.assertEqual(len(specs), 9 * 4)
+        self.assertEqual(len(specs), 9 * 8)
         for s in specs:
             self.assertEqual(get(s, "particles.rolling_law"), "load")
             self.assertEqual(get(s, "dimension"), 3)
@@ -159,7 +160,7 @@ class Pipelines(unittest.TestCase):
             self.assertEqual(summary["study"], "shock3d")
             self.assertAlmostEqual(summary["beta"], 0.75, places=6)
             self.assertEqual(len(summary["packings"]), 2)
-            self.assertEqual(len(summary["convergence"]), 4)
+            self.assertEqual(len(summary["convergence"]), 6)
             self.assertTrue(all(r["converged"] for r in summary["convergence"]))
             claims = {c["claim"]: c["verdict"] for c in summary["claims"]}
             self.assertTrue(any("converged" in k and v == "agrees" for k, v in claims.items()))

@@ -11,8 +11,8 @@ convergence check.
 
 Numerics: Δt(σ̃) = common.time_step, ε = 10⁻³ (the scenario default), rest rule and time limits
 as in 2D. Convergence is checked at σ̃ = 10⁻¹ and 10 (on both sides of the crossover) by
-repeating every seed's shock with Δt/2 and with ε/10: the change of ν, paired by seed, must stay
-within the seed-to-seed standard deviation of ν (convergence_checks).
+repeating every seed's shock with Δt/2, Δt/4 and with ε/10: the change of ν, paired by seed,
+must stay within the seed-to-seed standard deviation of ν (convergence_checks).
 
 Physics: μ = 0.3, μ_r = μ_o = 1 under the neck law (common.MU_O_3D), F_c = 1, d_c = 10⁻³ r.
 """
@@ -32,16 +32,17 @@ SYSTEM = shock.System("3D", 400, 1.0, 0.5)
 QUICK_SYSTEM = shock.System("3D", 40, 1.0, 0.5)
 CONVERGENCE_STRESSES = [0.1, 10.0]
 # (variant name, factor on Δt, factor on ε)
-VARIANTS = [("dt0.5", 0.5, 1.0), ("eps0.1", 1.0, 0.1)]
+# Δt/4 shows whether a change at Δt/2 is the start of a converging sequence.
+VARIANTS = [("dt0.5", 0.5, 1.0), ("dt0.25", 0.25, 1.0), ("eps0.1", 1.0, 0.1)]
 PAPER_BETA = "β ≈ 3/4 (2D; Eq. 20 with the 3D experiments' α ≈ 1/2 gives 3/4 too)"
 
 
 def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no demo size)
-    """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-3, σ̃ = 10⁻⁴…10² at 2
-    per decade (about 1 CPU-hour on this machine); quick: N = 40, 2 seeds, 10⁻²…10², 1 per
-    decade."""
+    """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-5, σ̃ = 10⁻⁴…10² at 2
+    per decade (105 runs, about 1.5 CPU-hours on this machine); quick: N = 40, 2 seeds,
+    10⁻²…10², 1 per decade."""
     sy = QUICK_SYSTEM if quick else SYSTEM
-    seeds = [1, 2] if quick else [1, 2, 3]
+    seeds = [1, 2] if quick else [1, 2, 3, 4, 5]
     stresses = common.log_spaced(-2, 2, 1) if quick else common.log_spaced(-4, 2, 2)
     h = common.deposit_height(sy.count, sy.aspect_ratio, dimension=3)
     tmax = max(300.0, 15.0 * h) if quick else 40.0 * h
@@ -54,7 +55,7 @@ def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no dem
 
 
 def convergence_specs(sy: shock.System, seed: int, packing: dict, tmax: float) -> list[RunSpec]:
-    """The shocks at CONVERGENCE_STRESSES again with Δt/2 and with ε/10."""
+    """The shocks at CONVERGENCE_STRESSES again with Δt/2, Δt/4 and with ε/10."""
     out = []
     for s in CONVERGENCE_STRESSES:
         for name, fdt, feps in VARIANTS:
@@ -117,9 +118,9 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
     """Report section and claim of the Δt/2, ε/10 check (shock.analyse's `extra` hook)."""
     rows = convergence_checks(loaded, p)
     summary["convergence"] = rows
-    rep.add("## Convergence (Δt/2, ε/10)", "",
-            "Each seed's shock at the stresses below repeated with half the time step and with "
-            "a tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
+    rep.add("## Convergence (Δt/2, Δt/4, ε/10)", "",
+            "Each seed's shock at the stresses below repeated with a half and a quarter of the "
+            "time step and with a tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
             "against the seed-to-seed standard deviation of ν at the default numerics.", "")
     rep.table(["σ̃", "variant", "Δt", "ε", "seeds", "Δν (mean ± s.e.)", "max |Δν|",
                "seed sd of ν", "within seed spread", "Ẽ_variant/Ẽ − 1"],

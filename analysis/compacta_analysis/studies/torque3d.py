@@ -43,9 +43,10 @@ NU_RESOLUTION = 1e-3
 
 
 def settings(quick: bool) -> dict:
-    """Full: N = 400 spheres, 4 seeds (36 shocks, ~15 CPU-minutes); quick: N = 40, 2 seeds."""
+    """Full: N = 400 spheres, 8 seeds (72 shocks, ~25 CPU-minutes on this machine); quick:
+    N = 40, 2 seeds."""
     return {"count": 40 if quick else 400, "aspect_ratio": 1.0, "mass_ratio": 0.5,
-            "seeds": [1, 2] if quick else [1, 2, 3, 4], "sigma": SIGMA}
+            "seeds": [1, 2] if quick else list(range(1, 9)), "sigma": SIGMA}
 
 
 def run_id(seed: int, mu_r: float, mu_o: float) -> str:

@@ -144,9 +144,8 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
     for key, label in (((1.0, 0.0), "rolling"), ((0.0, 1.0), "torsion")):
         d = tab[key]["delta_nu"]
         rep.claim(Claim(
-            f"{label.capitalize()} friction raises the porosity of the weakly loaded packing "
-            f"(Bartels et al. 2005)",
-            "1 − ν grows with μ_r, μ_o",
+            f"{label.capitalize()} friction raises the porosity of the weakly loaded packing",
+            "studied by Bartels et al. 2005 (its numbers are not in the repository)",
             f"Δν({key[0]:g}, {key[1]:g}) = {fmt(d['mean'], d['sem'], 3)}",
             "torque3d_porosity",
             ("agrees" if d["mean"] + 2 * d["sem"] < 0 else

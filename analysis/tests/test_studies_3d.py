@@ -44,8 +44,9 @@ class Plans(unittest.TestCase):
                          [-4, -3.5, -3, -2.5, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
         ids = [s.id for s in p.specs]
         self.assertEqual(len(ids), len(set(ids)))
-        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, Δt/4, ε/10)
-        self.assertEqual(len(ids), 5 * (13 + 2 + 6))
+        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, Δt/4, ε/10), 2
+        # stresses × Δt/4
+        self.assertEqual(len(ids), 5 * (13 + 2 + 6 + 2))
         for spec in p.specs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "particles.torsion_friction"), common.MU_O_3D)
@@ -64,7 +65,8 @@ class Plans(unittest.TestCase):
                 self.assertAlmostEqual(eps, want[1])
         conv = {(s.meta["seed"], s.meta["sigma"], s.meta["variant"]) for s in p.specs
                 if s.meta["kind"] == "convergence"}
-        self.assertEqual(len(conv), 5 * len(shock3d.CONVERGENCE_STRESSES) * 3)
+        self.assertEqual(len(conv), 5 * (len(shock3d.CONVERGENCE_STRESSES) * 3
+                                         + len(shock3d.FINE_DT_STRESSES)))
 
     def test_3d_deposit_height(self):
         # L_x = L_z = H for L_y/L_x = 1: H³ = 4/3 π N / ν_b.
@@ -162,6 +164,11 @@ class Pipelines(unittest.TestCase):
             self.assertEqual(len(summary["packings"]), 2)
             self.assertEqual(len(summary["convergence"]), 6)
             self.assertTrue(all(r["converged"] for r in summary["convergence"]))
+            # the fake ignores Δt: β at Δt/4 on σ̃ = 0.1…100 is the default's 3/4
+            fb = summary["fine_dt_beta"]
+            self.assertEqual(fb["seeds"], [1, 2])
+            self.assertAlmostEqual(fb["beta_fine"]["mean"], 0.75, places=6)
+            self.assertAlmostEqual(fb["change"]["mean"], 0.0, places=9)
             claims = {c["claim"]: c["verdict"] for c in summary["claims"]}
             self.assertTrue(any("converged" in k and v == "agrees" for k, v in claims.items()))
             for f in ("shock3d_fig6.png", "shock3d_scaling.png", "report.md"):

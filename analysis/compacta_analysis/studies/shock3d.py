@@ -31,6 +31,9 @@ from . import common, shock
 SYSTEM = shock.System("3D", 400, 1.0, 0.5)
 QUICK_SYSTEM = shock.System("3D", 40, 1.0, 0.5)
 CONVERGENCE_STRESSES = [0.1, 10.0]
+# Δt/4 also at these, so that β can be fitted at Δt/4 over σ̃ = 10⁻¹…10² (fine_dt_beta).
+FINE_DT_STRESSES = [1.0, 100.0]
+FINE_DT = ("dt0.25", 0.25, 1.0)
 # (variant name, factor on Δt, factor on ε)
 # Δt/4 shows whether a change at Δt/2 is the start of a converging sequence.
 VARIANTS = [("dt0.5", 0.5, 1.0), ("dt0.25", 0.25, 1.0), ("eps0.1", 1.0, 0.1)]
@@ -55,18 +58,20 @@ def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no dem
 
 
 def convergence_specs(sy: shock.System, seed: int, packing: dict, tmax: float) -> list[RunSpec]:
-    """The shocks at CONVERGENCE_STRESSES again with Δt/2, Δt/4 and with ε/10."""
+    """The shocks at CONVERGENCE_STRESSES again with Δt/2, Δt/4 and with ε/10, and at
+    FINE_DT_STRESSES with Δt/4."""
     out = []
-    for s in CONVERGENCE_STRESSES:
-        for name, fdt, feps in VARIANTS:
-            sc = scenario_toml.merge(
-                common.shock(packing, s, tmax),
-                {"solver": {"time_step": fdt * common.time_step(s),
-                            "tolerance": feps * common.TOLERANCE}})
-            out.append(RunSpec(f"{sy.name}_s{seed}_{common.sigma_id(s)}_{name}", sc,
-                               cost=sy.count * (1 + 0.3 * abs(math.log10(s))) / (fdt * feps**0.3),
-                               meta={"system": sy.name, "seed": seed, "kind": "convergence",
-                                     "sigma": s, "variant": name}))
+    todo = [(s, v) for s in CONVERGENCE_STRESSES for v in VARIANTS]
+    todo += [(s, FINE_DT) for s in FINE_DT_STRESSES]
+    for s, (name, fdt, feps) in todo:
+        sc = scenario_toml.merge(
+            common.shock(packing, s, tmax),
+            {"solver": {"time_step": fdt * common.time_step(s),
+                        "tolerance": feps * common.TOLERANCE}})
+        out.append(RunSpec(f"{sy.name}_s{seed}_{common.sigma_id(s)}_{name}", sc,
+                           cost=sy.count * (1 + 0.3 * abs(math.log10(s))) / (fdt * feps**0.3),
+                           meta={"system": sy.name, "seed": seed, "kind": "convergence",
+                                 "sigma": s, "variant": name}))
     return out
 
 
@@ -114,6 +119,34 @@ def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dic
     return rows
 
 
+def fine_dt_beta(loaded: dict[str, common.Run], p: shock.Plan) -> dict:
+    """β of Ẽ = A σ̃^(−β) fitted per seed on the stresses that have a Δt/4 run (σ̃ = 10⁻¹…10²),
+    once at the default Δt and once at Δt/4 (same packing, same ν_max); mean ± s.e. over seeds
+    of both and of their paired difference: how far the Δt dependence moves β."""
+    sy = p.systems[0]
+    stresses = sorted(CONVERGENCE_STRESSES + FINE_DT_STRESSES)
+    out = {"stresses": stresses, "default": [], "fine": [], "seeds": []}
+    for k in p.seeds:
+        vm = loaded.get(f"{sy.name}_s{k}_vmin")
+        base = [loaded.get(f"{sy.name}_s{k}_{common.sigma_id(s)}") for s in stresses]
+        fine = [loaded.get(f"{sy.name}_s{k}_{common.sigma_id(s)}_{FINE_DT[0]}") for s in stresses]
+        if vm is None or any(r is None for r in base + fine):
+            continue
+        nu_max = float(vm.summary["final"].get("nu_max") or vm.nu)
+        Eb = np.array([nu_max / r.nu - 1 for r in base])
+        Ef = np.array([nu_max / r.nu - 1 for r in fine])
+        if (Eb <= 0).any() or (Ef <= 0).any():
+            continue
+        out["default"].append(-fits.fit_power_law(stresses, Eb).exponent)
+        out["fine"].append(-fits.fit_power_law(stresses, Ef).exponent)
+        out["seeds"].append(k)
+    for key in ("default", "fine"):
+        out[f"beta_{key}"] = dict(zip(("mean", "sd", "sem"), fits.mean_sd_sem(out[key])))
+    out["change"] = dict(zip(("mean", "sd", "sem"), fits.mean_sd_sem(
+        [b - a for a, b in zip(out["default"], out["fine"])])))
+    return out
+
+
 def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.Plan) -> None:
     """Report section and claim of the Δt/2, ε/10 check (shock.analyse's `extra` hook)."""
     rows = convergence_checks(loaded, p)
@@ -128,6 +161,14 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
                 fmt(r["change"], r["change_sem"]), f"{r['change_max']:.2g}",
                 f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no",
                 fmt(r["E_relative_change"], r["E_relative_change_sem"])] for r in rows])
+    fb = fine_dt_beta(loaded, p)
+    summary["fine_dt_beta"] = fb
+    if fb["seeds"]:
+        rep.add(f"β fitted per seed on σ̃ = {', '.join(f'{s:g}' for s in fb['stresses'])} only "
+                f"({len(fb['seeds'])} seeds): default Δt "
+                f"{fmt(fb['beta_default']['mean'], fb['beta_default']['sem'])}, Δt/4 "
+                f"{fmt(fb['beta_fine']['mean'], fb['beta_fine']['sem'])}; paired change "
+                f"{fmt(fb['change']['mean'], fb['change']['sem'])}.", "")
     measured = [r for r in rows if r["pairs"]]
     worst = max(measured, key=lambda r: abs(r["change"]), default=None)
     rep.claim(Claim(

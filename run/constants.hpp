@@ -13,6 +13,10 @@ inline constexpr double kBallisticSolidFraction = 0.33;
 // The same for ballistic deposits of spheres (dimension = 3), whole deposit at N ≈ 10³
 // (docs/packings.md §5).
 inline constexpr double kBallisticSolidFraction3D = 0.14;
+// Default time step of dimension = 3 (solver.time_step unset) [time]: a quarter of the 2D
+// default. Spheres at the 2D Δt moved ν by +0.004 when Δt was quartered; Δt/4 and Δt/8 agree
+// within 0.001 in ν at σ̃ = 0.1 and 10 (5 seeds, docs/studies.md "3D time step").
+inline constexpr double kTimeStep3D = 2.5e-3;
 
 struct NamedConstant {
   const char* name;  // the Python and JSON name (lower case)
@@ -28,6 +32,9 @@ inline constexpr NamedConstant kConstants[] = {
      "deposit heights"},
     {"ballistic_solid_fraction_3d", kBallisticSolidFraction3D, "1",
      "solid fraction nu of ballistic deposits of spheres: L_x = L_z from N and box.aspect_ratio"},
+    {"time_step_3d", kTimeStep3D, "time",
+     "default solver.time_step of dimension = 3 (a quarter of the 2D default; the 3D studies' "
+     "convergence measurement)"},
 };
 
 }  // namespace compacta

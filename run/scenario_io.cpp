@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "constants.hpp"
 #include "scenario_keys.hpp"
 
 namespace compacta {
@@ -83,6 +84,8 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& file_na
     if (!err.empty()) issues.push_back({file_name, line_of(*node), path, err});
   }
   if (!issues.empty()) throw ScenarioError(std::move(issues));
+  // Spheres need a finer step than disks (run/constants.hpp): the default follows the dimension.
+  if (s.dimension == 3 && !s.key_lines.contains("solver.time_step")) s.time_step = kTimeStep3D;
   s.source_dir = std::filesystem::path(file_name).parent_path().string();
   s.source_file = file_name;
   auto more = check_scenario(s, file_name);

@@ -307,7 +307,8 @@ std::vector<ScenarioKey> make_keys() {
                    [](Scenario& s) -> double& { return s.protocol.rest_time; }));
   const auto dt = field_text(world_fields, "time_step");
   k.push_back(real(
-      "solver.time_step", "time", "time step dt (within [1e-9, 10] sqrt(rho r^3 / F_c))",
+      "solver.time_step", "time",
+      "time step dt (within [1e-9, 10] sqrt(rho r^3 / F_c); default 2.5e-3 for dimension = 3)",
       [](Scenario& s) -> double& { return s.time_step; }, dt.lo, dt.hi, dt.lo_open));
   k.push_back(real(
       "solver.tolerance", "1", "NLGS stops when sum|dR|/sum|R| < tolerance (>= 1e-15)",

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "constants.hpp"
 #include "scenario_io.hpp"
 #include "scenario_keys.hpp"
 
@@ -67,6 +68,19 @@ order = "fixed"
   EXPECT_EQ(s.protocol.levels, 4);
   EXPECT_EQ(s.time_step, 0.001);
   EXPECT_EQ(s.solver.order, SweepOrder::fixed);
+}
+
+TEST(Scenario, SpheresDefaultToAQuarterOfTheDiskTimeStep) {
+  // The 3D convergence measurement (run/constants.hpp): an unset Δt follows the dimension, a set
+  // one is kept, and the resolved scenario of a 3D run reads back with its Δt.
+  const Scenario disks = parse_scenario("seed = 1\n", "2d.toml");
+  const Scenario spheres = parse_scenario("dimension = 3\n", "3d.toml");
+  EXPECT_EQ(disks.time_step, 1e-2);
+  EXPECT_EQ(spheres.time_step, kTimeStep3D);
+  EXPECT_EQ(kTimeStep3D, disks.time_step / 4);
+  EXPECT_EQ(parse_scenario("dimension = 3\n[solver]\ntime_step = 0.01\n", "a.toml").time_step,
+            0.01);
+  EXPECT_EQ(parse_scenario(write_scenario(spheres), "r.toml").time_step, kTimeStep3D);
 }
 
 TEST(Scenario, ResolvedScenarioReadsBackToTheSameSettings) {

@@ -44,29 +44,31 @@ class Plans(unittest.TestCase):
                          [-4, -3.5, -3, -2.5, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
         ids = [s.id for s in p.specs]
         self.assertEqual(len(ids), len(set(ids)))
-        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, Δt/4, ε/10), 2
-        # stresses × Δt/4
-        self.assertEqual(len(ids), 5 * (13 + 2 + 6 + 2))
+        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10)
+        self.assertEqual(len(ids), 5 * (13 + 2 + 4))
         for spec in p.specs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "particles.torsion_friction"), common.MU_O_3D)
             kind = spec.meta["kind"]
             if kind == "shock":
+                # a quarter of the 2D studies' step (the 3D convergence measurement)
                 s = spec.meta["sigma"]
-                self.assertAlmostEqual(get(spec, "solver.time_step"), common.time_step(s))
+                self.assertAlmostEqual(get(spec, "solver.time_step"), common.time_step(s) / 4)
                 self.assertEqual(get(spec, "solver.tolerance"), common.TOLERANCE)
+            if kind == "limit":
+                self.assertAlmostEqual(get(spec, "solver.time_step"), common.DT0 / 4)
+            if kind == "vmin":
+                self.assertAlmostEqual(get(spec, "solver.time_step"), common.SLOW_DT / 4)
             if kind == "convergence":
                 s, v = spec.meta["sigma"], spec.meta["variant"]
                 dt, eps = get(spec, "solver.time_step"), get(spec, "solver.tolerance")
-                want = {"dt0.5": (0.5 * common.time_step(s), common.TOLERANCE),
-                        "dt0.25": (0.25 * common.time_step(s), common.TOLERANCE),
-                        "eps0.1": (common.time_step(s), 0.1 * common.TOLERANCE)}[v]
+                want = {"dt0.5": (0.5 * shock3d.time_step(s), common.TOLERANCE),
+                        "eps0.1": (shock3d.time_step(s), 0.1 * common.TOLERANCE)}[v]
                 self.assertAlmostEqual(dt, want[0])
                 self.assertAlmostEqual(eps, want[1])
         conv = {(s.meta["seed"], s.meta["sigma"], s.meta["variant"]) for s in p.specs
                 if s.meta["kind"] == "convergence"}
-        self.assertEqual(len(conv), 5 * (len(shock3d.CONVERGENCE_STRESSES) * 3
-                                         + len(shock3d.FINE_DT_STRESSES)))
+        self.assertEqual(len(conv), 5 * len(shock3d.CONVERGENCE_STRESSES) * 2)
 
     def test_3d_deposit_height(self):
         # L_x = L_z = H for L_y/L_x = 1: H³ = 4/3 π N / ν_b.
@@ -79,10 +81,13 @@ class Plans(unittest.TestCase):
         specs = quasistatic3d.plan(quick=False)
         qs = [s for s in specs if s.id.startswith("qs_")]
         self.assertEqual(len(qs), 3)
+        for spec in specs:
+            if spec.id.startswith("vmin_"):
+                self.assertEqual(get(spec, "solver.time_step"), common.SLOW_DT / 4)
         for spec in qs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "protocol.kind"), "quasistatic")
-            self.assertEqual(get(spec, "solver.time_step"), common.SLOW_DT)
+            self.assertEqual(get(spec, "solver.time_step"), common.SLOW_DT / 4)
             self.assertEqual(get(spec, "solver.tolerance"), common.SLOW_TOLERANCE)
             self.assertAlmostEqual(get(spec, "protocol.stress_start"), 1e-2)
             self.assertAlmostEqual(get(spec, "protocol.stress_end"), 10**1.5)
@@ -162,13 +167,8 @@ class Pipelines(unittest.TestCase):
             self.assertEqual(summary["study"], "shock3d")
             self.assertAlmostEqual(summary["beta"], 0.75, places=6)
             self.assertEqual(len(summary["packings"]), 2)
-            self.assertEqual(len(summary["convergence"]), 6)
+            self.assertEqual(len(summary["convergence"]), 4)
             self.assertTrue(all(r["converged"] for r in summary["convergence"]))
-            # the fake ignores Δt: β at Δt/4 on σ̃ = 0.1…100 is the default's 3/4
-            fb = summary["fine_dt_beta"]
-            self.assertEqual(fb["seeds"], [1, 2])
-            self.assertAlmostEqual(fb["beta_fine"]["mean"], 0.75, places=6)
-            self.assertAlmostEqual(fb["change"]["mean"], 0.0, places=9)
             claims = {c["claim"]: c["verdict"] for c in summary["claims"]}
             self.assertTrue(any("converged" in k and v == "agrees" for k, v in claims.items()))
             for f in ("shock3d_fig6.png", "shock3d_scaling.png", "report.md"):

@@ -52,6 +52,11 @@ DT_LOW_CAP = 2.0  # below σ̃ = 1/DT_LOW_CAP², Δt stays at DT_LOW_CAP · DT0 
 TOLERANCE = defaults.scenario("solver.tolerance")  # ε of the shocks, V_min and σ̃ → ∞ runs (10⁻³)
 MAX_SWEEPS = defaults.scenario("solver.max_sweeps")  # 1000
 SLOW_DT = 5e-3  # Δt of the strain-controlled and quasi-static studies [time]
+# Spheres need a 4x finer step than disks: the 3D shocks at the 2D Δt(σ̃) moved ν by +0.004 when
+# Δt was quartered, and Δt/4 agrees with Δt/8 within 0.001 in ν at σ̃ = 0.1 and 10 (5 seeds,
+# docs/studies.md "3D time step"). Every Δt of the 3D shock studies is the 2D one times this.
+DT_FACTOR_3D = 0.25
+DT0_3D = DT0 * DT_FACTOR_3D  # 3D shock Δt at σ̃ = 1 [time] (2.5·10⁻³)
 SLOW_TOLERANCE = 1e-4  # ε of the strain-controlled and quasi-static studies
 # μ = 0.3, μ_r = 1, d_c = 10⁻³; μ_r and the law: the rolling study (docs/studies.md)
 MU = defaults.scenario("particles.friction")
@@ -164,11 +169,12 @@ def shock(packing: dict[str, Any], sigma: float, max_time: float, dt0: float = D
     return scenario_toml.merge(sc, extra) if extra else sc
 
 
-def infinite_stress_limit(packing: dict[str, Any], max_time: float, cohesion: float = 1e-4):
+def infinite_stress_limit(packing: dict[str, Any], max_time: float, cohesion: float = 1e-4,
+                          dt0: float = DT0):
     """The σ̃ → ∞ limit of a shock: the same piston stress σ = 1 F_c⁰/r with the cohesion reduced
     to `cohesion` (σ̃ = σ r/F_c = 1/cohesion), Coulomb and rolling friction kept. Δt and the
     rest criteria are those of σ = 1 (compacta scales rest_energy by F_c r)."""
-    sc = shock(packing, 1.0, max_time)
+    sc = shock(packing, 1.0, max_time, dt0)
     return scenario_toml.merge(
         sc, {"particles": {"cohesion_force": cohesion}, "protocol": {"stress": 1.0 / cohesion}}
     )

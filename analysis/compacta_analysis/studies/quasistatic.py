@@ -49,10 +49,12 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
     return specs_for(settings(quick, demo))
 
 
-def specs_for(s: dict, dimension: int = 2, solver: dict | None = None) -> list[RunSpec]:
+def specs_for(s: dict, dimension: int = 2, solver: dict | None = None,
+              vmin_dt: float = common.SLOW_DT) -> list[RunSpec]:
     """Per seed the quasi-static run `qs_s<seed>` with the levels of `s` (settings()) and the
     V_min run `vmin_s<seed>` of the same packing, of disks (2D) or spheres (3D); `solver`
-    overrides the quasi-static run's Δt, ε (default SLOW_DT, SLOW_TOLERANCE)."""
+    overrides the quasi-static run's Δt, ε (default SLOW_DT, SLOW_TOLERANCE), vmin_dt the V_min
+    run's Δt."""
     specs = []
     solver = solver or {"time_step": common.SLOW_DT, "tolerance": common.SLOW_TOLERANCE}
     for seed in s["seeds"]:
@@ -83,7 +85,7 @@ def specs_for(s: dict, dimension: int = 2, solver: dict | None = None) -> list[R
         specs.append(
             RunSpec(
                 f"vmin_s{seed}",
-                common.vmin(packing, 2000.0),
+                common.vmin(packing, 2000.0, dt0=vmin_dt),
                 cost=s["count"] * 3,
                 meta={"seed": seed, "kind": "vmin"},
             )

@@ -1,8 +1,9 @@
 """Quasi-static compaction of 3D ballistic deposits of spheres (issue 14, point 6; paper Secs.
 7-8, Eqs. 5, 19, 20).
 
-The 3D counterpart of the quasistatic study, with its protocol, rest criteria, numerics (Δt =
-SLOW_DT, ε = SLOW_TOLERANCE) and analysis (quasistatic.specs_for, quasistatic.analyse): per seed
+The 3D counterpart of the quasistatic study, with its protocol, rest criteria, numerics (ε =
+SLOW_TOLERANCE, but Δt = SLOW_DT/4 for the quasi-static and the V_min runs: spheres need a
+quarter of the disks' step, common.DT_FACTOR_3D) and analysis (quasistatic.specs_for, quasistatic.analyse): per seed
 one deposit compacted by log-spaced stress levels σ̃ = σ r²/F_c (10⁻²…10^1.5, 3 per decade),
 each relaxed to rest or to the level time, and a V_min run of the same packing for ν_max. α is
 the exponent of Ẽ = A σ̃^(−α) above the crossover (Eq. 5; fits.fit_above_crossover, the fit of
@@ -34,8 +35,13 @@ def settings(quick: bool, demo: bool = False) -> dict:  # noqa: ARG001 (no demo 
     }
 
 
+DT = common.SLOW_DT * common.DT_FACTOR_3D  # Δt of the quasi-static and V_min runs [time]
+
+
 def plan(quick: bool, demo: bool = False) -> list[RunSpec]:
-    return quasistatic.specs_for(settings(quick, demo), dimension=3)
+    return quasistatic.specs_for(settings(quick, demo), dimension=3,
+                                 solver={"time_step": DT, "tolerance": common.SLOW_TOLERANCE},
+                                 vmin_dt=DT)
 
 
 def run(ctx: common.Context) -> dict:
@@ -52,6 +58,6 @@ def analyse(ctx: common.Context, specs: list[RunSpec] | None = None) -> dict:
         title="Quasi-static compaction of 3D ballistic deposits of spheres (issue 14; paper "
               "Secs. 7-8)",
         intro=(f"Spheres, L_z = L_x, σ̃ = σ r²/F_c; μ = {common.MU:g}, μ_r = μ_o = "
-               f"{common.MU_O_3D:g} ({common.ROLLING_LAW} law); Δt = {common.SLOW_DT:g}, "
-               f"ε = {common.SLOW_TOLERANCE:g} (as the 2D quasi-static study). No energy "
+               f"{common.MU_O_3D:g} ({common.ROLLING_LAW} law); Δt = {DT:g} (a quarter "
+               f"of the 2D study's), ε = {common.SLOW_TOLERANCE:g} (as in 2D). No energy "
                "comparison: 3D runs have no energy books."))

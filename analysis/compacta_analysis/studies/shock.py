@@ -86,14 +86,16 @@ def plan(quick: bool, demo: bool = False) -> Plan:
 
 
 def packing_specs(sy: System, seed: int, packing: dict, stresses: list[float],
-                  tmax: float) -> list[RunSpec]:
+                  tmax: float, dt0: float = common.DT0,
+                  vmin_dt: float = common.SLOW_DT) -> list[RunSpec]:
     """The runs of one packing: shocks at every σ̃, the σ̃ → ∞ limit and the V_min run, with the
-    ids `<system>_s<seed>_<σ̃ id>`, `…_limit`, `…_vmin` that curves() reads (2D and 3D)."""
+    ids `<system>_s<seed>_<σ̃ id>`, `…_limit`, `…_vmin` that curves() reads (2D and 3D). dt0: the
+    shock Δt at σ̃ = 1 (common.time_step); vmin_dt: the V_min run's Δt."""
     meta = {"system": sy.name, "seed": seed}
     specs = [
         RunSpec(
             f"{sy.name}_s{seed}_{common.sigma_id(s)}",
-            common.shock(packing, s, tmax),
+            common.shock(packing, s, tmax, dt0),
             cost=sy.count * (1 + 0.3 * abs(math.log10(s))),
             meta={**meta, "kind": "shock", "sigma": s},
         )
@@ -102,7 +104,7 @@ def packing_specs(sy: System, seed: int, packing: dict, stresses: list[float],
     specs.append(
         RunSpec(
             f"{sy.name}_s{seed}_limit",
-            common.infinite_stress_limit(packing, tmax),
+            common.infinite_stress_limit(packing, tmax, dt0=dt0),
             cost=sy.count * 1.5,
             meta={**meta, "kind": "limit"},
         )
@@ -110,7 +112,7 @@ def packing_specs(sy: System, seed: int, packing: dict, stresses: list[float],
     specs.append(
         RunSpec(
             f"{sy.name}_s{seed}_vmin",
-            common.vmin(packing, tmax),
+            common.vmin(packing, tmax, dt0=vmin_dt),
             cost=sy.count * 3.0,
             meta={**meta, "kind": "vmin"},
         )

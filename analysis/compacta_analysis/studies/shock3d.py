@@ -9,10 +9,13 @@ The 3D counterpart of the shock study: per packing (seed) a V_min run (ν_max), 
 shock study's (shock.packing_specs, shock.analyse); this module adds the 3D packing and a
 convergence check.
 
-Numerics: Δt(σ̃) = common.time_step, ε = 10⁻³ (the scenario default), rest rule and time limits
-as in 2D. Convergence is checked at σ̃ = 10⁻¹ and 10 (on both sides of the crossover) by
-repeating every seed's shock with Δt/2, Δt/4 and with ε/10: the change of ν, paired by seed,
-must stay within the seed-to-seed standard deviation of ν (convergence_checks).
+Numerics: Δt(σ̃) = common.time_step(σ̃, DT0_3D), a quarter of the 2D studies' step (the V_min run
+likewise SLOW_DT/4), ε = 10⁻³ (the scenario default), rest rule and time limits as in 2D. At the
+2D step the 3D shocks were not converged (Δt/4 raised ν by 0.004 at σ̃ = 0.1 and 10, while Δt/4
+and Δt/8 agree within 0.001: docs/studies.md "3D time step"). Convergence is checked at σ̃ =
+10⁻¹ and 10 (on both sides of the crossover) by repeating every seed's shock with Δt/2 and with
+ε/10: the change of ν, paired by seed, must stay within the seed-to-seed standard deviation of ν
+(convergence_checks).
 
 Physics: μ = 0.3, μ_r = μ_o = 1 under the neck law (common.MU_O_3D), F_c = 1, d_c = 10⁻³ r.
 """
@@ -31,19 +34,24 @@ from . import common, shock
 SYSTEM = shock.System("3D", 400, 1.0, 0.5)
 QUICK_SYSTEM = shock.System("3D", 40, 1.0, 0.5)
 CONVERGENCE_STRESSES = [0.1, 10.0]
-# Δt/4 also at these, so that β can be fitted at Δt/4 over σ̃ = 10⁻¹…10² (fine_dt_beta).
-FINE_DT_STRESSES = [1.0, 100.0]
-FINE_DT = ("dt0.25", 0.25, 1.0)
 # (variant name, factor on Δt, factor on ε)
-# Δt/4 shows whether a change at Δt/2 is the start of a converging sequence.
-VARIANTS = [("dt0.5", 0.5, 1.0), ("dt0.25", 0.25, 1.0), ("eps0.1", 1.0, 0.1)]
+VARIANTS = [("dt0.5", 0.5, 1.0), ("eps0.1", 1.0, 0.1)]
+DT0 = common.DT0_3D  # shock Δt at σ̃ = 1 [time]
+VMIN_DT = common.SLOW_DT * common.DT_FACTOR_3D  # Δt of the V_min runs [time]
+
+
+def time_step(sigma: float) -> float:
+    """The 3D shock Δt at σ̃: the 2D rule (common.time_step) with a quarter of its step."""
+    return common.time_step(sigma, DT0)
+
+
 PAPER_BETA = "β ≈ 3/4 (2D; Eq. 20 with the 3D experiments' α ≈ 1/2 gives 3/4 too)"
 
 
 def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no demo size)
     """Full: N = 400 spheres, L_y/L_x = L_z/L_x = 1, M_p = 0.5 M, seeds 1-5, σ̃ = 10⁻⁴…10² at 2
-    per decade (105 runs, about 1.5 CPU-hours on this machine); quick: N = 40, 2 seeds,
-    10⁻²…10², 1 per decade."""
+    per decade, with the convergence variants 95 runs (about 3 CPU-hours on this machine);
+    quick: N = 40, 2 seeds, 10⁻²…10², 1 per decade."""
     sy = QUICK_SYSTEM if quick else SYSTEM
     seeds = [1, 2] if quick else [1, 2, 3, 4, 5]
     stresses = common.log_spaced(-2, 2, 1) if quick else common.log_spaced(-4, 2, 2)
@@ -52,21 +60,18 @@ def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no dem
     specs = []
     for seed in seeds:
         packing = common.ballistic(sy.count, sy.aspect_ratio, seed, sy.mass_ratio, dimension=3)
-        specs += shock.packing_specs(sy, seed, packing, stresses, tmax)
+        specs += shock.packing_specs(sy, seed, packing, stresses, tmax, DT0, VMIN_DT)
         specs += convergence_specs(sy, seed, packing, tmax)
     return shock.Plan([sy], seeds, stresses, {sy.name: tmax}, specs)
 
 
 def convergence_specs(sy: shock.System, seed: int, packing: dict, tmax: float) -> list[RunSpec]:
-    """The shocks at CONVERGENCE_STRESSES again with Δt/2, Δt/4 and with ε/10, and at
-    FINE_DT_STRESSES with Δt/4."""
+    """The shocks at CONVERGENCE_STRESSES again with Δt/2 and with ε/10."""
     out = []
-    todo = [(s, v) for s in CONVERGENCE_STRESSES for v in VARIANTS]
-    todo += [(s, FINE_DT) for s in FINE_DT_STRESSES]
-    for s, (name, fdt, feps) in todo:
+    for s, (name, fdt, feps) in [(s, v) for s in CONVERGENCE_STRESSES for v in VARIANTS]:
         sc = scenario_toml.merge(
-            common.shock(packing, s, tmax),
-            {"solver": {"time_step": fdt * common.time_step(s),
+            common.shock(packing, s, tmax, DT0),
+            {"solver": {"time_step": fdt * time_step(s),
                         "tolerance": feps * common.TOLERANCE}})
         out.append(RunSpec(f"{sy.name}_s{seed}_{common.sigma_id(s)}_{name}", sc,
                            cost=sy.count * (1 + 0.3 * abs(math.log10(s))) / (fdt * feps**0.3),
@@ -113,47 +118,19 @@ def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dic
             other = {k: loaded[i].nu for k in p.seeds
                      if (i := f"{sy.name}_s{k}_{sid}_{name}") in loaded}
             rel, rel_sem = relative_change_E(base, other, nu_max)
-            rows.append({"sigma": s, "variant": name, "dt": fdt * common.time_step(s),
+            rows.append({"sigma": s, "variant": name, "dt": fdt * time_step(s),
                          "eps": feps * common.TOLERANCE, **paired_change(base, other),
                          "E_relative_change": rel, "E_relative_change_sem": rel_sem})
     return rows
-
-
-def fine_dt_beta(loaded: dict[str, common.Run], p: shock.Plan) -> dict:
-    """β of Ẽ = A σ̃^(−β) fitted per seed on the stresses that have a Δt/4 run (σ̃ = 10⁻¹…10²),
-    once at the default Δt and once at Δt/4 (same packing, same ν_max); mean ± s.e. over seeds
-    of both and of their paired difference: how far the Δt dependence moves β."""
-    sy = p.systems[0]
-    stresses = sorted(CONVERGENCE_STRESSES + FINE_DT_STRESSES)
-    out = {"stresses": stresses, "default": [], "fine": [], "seeds": []}
-    for k in p.seeds:
-        vm = loaded.get(f"{sy.name}_s{k}_vmin")
-        base = [loaded.get(f"{sy.name}_s{k}_{common.sigma_id(s)}") for s in stresses]
-        fine = [loaded.get(f"{sy.name}_s{k}_{common.sigma_id(s)}_{FINE_DT[0]}") for s in stresses]
-        if vm is None or any(r is None for r in base + fine):
-            continue
-        nu_max = float(vm.summary["final"].get("nu_max") or vm.nu)
-        Eb = np.array([nu_max / r.nu - 1 for r in base])
-        Ef = np.array([nu_max / r.nu - 1 for r in fine])
-        if (Eb <= 0).any() or (Ef <= 0).any():
-            continue
-        out["default"].append(-fits.fit_power_law(stresses, Eb).exponent)
-        out["fine"].append(-fits.fit_power_law(stresses, Ef).exponent)
-        out["seeds"].append(k)
-    for key in ("default", "fine"):
-        out[f"beta_{key}"] = dict(zip(("mean", "sd", "sem"), fits.mean_sd_sem(out[key])))
-    out["change"] = dict(zip(("mean", "sd", "sem"), fits.mean_sd_sem(
-        [b - a for a, b in zip(out["default"], out["fine"])])))
-    return out
 
 
 def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.Plan) -> None:
     """Report section and claim of the Δt/2, ε/10 check (shock.analyse's `extra` hook)."""
     rows = convergence_checks(loaded, p)
     summary["convergence"] = rows
-    rep.add("## Convergence (Δt/2, Δt/4, ε/10)", "",
-            "Each seed's shock at the stresses below repeated with a half and a quarter of the "
-            "time step and with a tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
+    rep.add("## Convergence (Δt/2, ε/10)", "",
+            "Each seed's shock at the stresses below repeated with half the time step and with a "
+            "tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
             "against the seed-to-seed standard deviation of ν at the default numerics.", "")
     rep.table(["σ̃", "variant", "Δt", "ε", "seeds", "Δν (mean ± s.e.)", "max |Δν|",
                "seed sd of ν", "within seed spread", "Ẽ_variant/Ẽ − 1"],
@@ -161,14 +138,6 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
                 fmt(r["change"], r["change_sem"]), f"{r['change_max']:.2g}",
                 f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no",
                 fmt(r["E_relative_change"], r["E_relative_change_sem"])] for r in rows])
-    fb = fine_dt_beta(loaded, p)
-    summary["fine_dt_beta"] = fb
-    if fb["seeds"]:
-        rep.add(f"β fitted per seed on σ̃ = {', '.join(f'{s:g}' for s in fb['stresses'])} only "
-                f"({len(fb['seeds'])} seeds): default Δt "
-                f"{fmt(fb['beta_default']['mean'], fb['beta_default']['sem'])}, Δt/4 "
-                f"{fmt(fb['beta_fine']['mean'], fb['beta_fine']['sem'])}; paired change "
-                f"{fmt(fb['change']['mean'], fb['change']['sem'])}.", "")
     measured = [r for r in rows if r["pairs"]]
     worst = max(measured, key=lambda r: abs(r["change"]), default=None)
     rep.claim(Claim(

@@ -102,7 +102,8 @@ class Plans(unittest.TestCase):
             self.assertEqual(get(s, "particles.rolling_law"), "load")
             self.assertEqual(get(s, "dimension"), 3)
             self.assertEqual(get(s, "protocol.stress"), torque3d.SIGMA)
-            self.assertAlmostEqual(get(s, "solver.time_step"), common.time_step(torque3d.SIGMA))
+            self.assertAlmostEqual(get(s, "solver.time_step"),
+                                   common.time_step(torque3d.SIGMA) / 4)
 
 
 class Convergence(unittest.TestCase):

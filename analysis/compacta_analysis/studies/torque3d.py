@@ -18,7 +18,8 @@ does (Bartels et al.'s resistances are proportional to the normal force). Under 
 default "neck" law a contact without a neck has no rolling or torsion resistance at all and a
 necked one saturates at F_c, so μ_r and μ_o would act only on part of the contacts.
 Everything else is the shock3d study's: μ = 0.3, F_c = 1, d_c = 10⁻³ r, N = 400, L_y/L_x = 1,
-M_p = 0.5 M, Δt(σ̃) = common.time_step, ε = 10⁻³, the shock rest rule.
+M_p = 0.5 M, Δt(σ̃) = common.time_step(σ̃, DT0_3D) (a quarter of the 2D step), ε = 10⁻³, the
+shock rest rule.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ NU_RESOLUTION = 1e-3
 
 
 def settings(quick: bool) -> dict:
-    """Full: N = 400 spheres, 8 seeds (72 shocks, ~25 CPU-minutes on this machine); quick:
+    """Full: N = 400 spheres, 8 seeds (72 shocks, ~1 CPU-hour on this machine); quick:
     N = 40, 2 seeds."""
     return {"count": 40 if quick else 400, "aspect_ratio": 1.0, "mass_ratio": 0.5,
             "seeds": [1, 2] if quick else list(range(1, 9)), "sigma": SIGMA}
@@ -62,7 +63,7 @@ def plan(quick: bool, demo: bool = False) -> list[RunSpec]:  # noqa: ARG001 (no 
         for mu_r, mu_o in itertools.product(MU_R, MU_O):
             packing = common.ballistic(s["count"], s["aspect_ratio"], seed, s["mass_ratio"],
                                        dimension=3, torsion_friction=mu_o)
-            sc = common.shock(packing, s["sigma"], tmax,
+            sc = common.shock(packing, s["sigma"], tmax, common.DT0_3D,
                               particles={"rolling_friction": mu_r, "rolling_law": LAW})
             specs.append(RunSpec(run_id(seed, mu_r, mu_o), sc, cost=s["count"] * (1 + mu_r),
                                  meta={"seed": seed, "mu_r": mu_r, "mu_o": mu_o}))

@@ -44,8 +44,8 @@ class Plans(unittest.TestCase):
                          [-4, -3.5, -3, -2.5, -2, -1.5, -1, -0.5, 0, 0.5, 1, 1.5, 2])
         ids = [s.id for s in p.specs]
         self.assertEqual(len(ids), len(set(ids)))
-        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10)
-        self.assertEqual(len(ids), 5 * (13 + 2 + 4))
+        # per seed: 13 shocks, the σ̃ → ∞ limit, V_min, 2 stresses × (Δt/2, ε/10, ε/100, order)
+        self.assertEqual(len(ids), 5 * (13 + 2 + 8))
         for spec in p.specs:
             self.assertEqual(get(spec, "dimension"), 3)
             self.assertEqual(get(spec, "particles.torsion_friction"), common.MU_O_3D)
@@ -63,12 +63,17 @@ class Plans(unittest.TestCase):
                 s, v = spec.meta["sigma"], spec.meta["variant"]
                 dt, eps = get(spec, "solver.time_step"), get(spec, "solver.tolerance")
                 want = {"dt0.5": (0.5 * shock3d.time_step(s), common.TOLERANCE),
-                        "eps0.1": (shock3d.time_step(s), 0.1 * common.TOLERANCE)}[v]
+                        "eps0.1": (shock3d.time_step(s), 0.1 * common.TOLERANCE),
+                        "eps0.01": (shock3d.time_step(s), 0.01 * common.TOLERANCE),
+                        "order": (shock3d.time_step(s), common.TOLERANCE)}[v]
+                # only the order variant draws another sweep order
+                self.assertEqual(get(spec, "solver.seed") if v == "order" else None,
+                                 spec.meta["seed"] + 1000 if v == "order" else None)
                 self.assertAlmostEqual(dt, want[0])
                 self.assertAlmostEqual(eps, want[1])
         conv = {(s.meta["seed"], s.meta["sigma"], s.meta["variant"]) for s in p.specs
                 if s.meta["kind"] == "convergence"}
-        self.assertEqual(len(conv), 5 * len(shock3d.CONVERGENCE_STRESSES) * 2)
+        self.assertEqual(len(conv), 5 * len(shock3d.CONVERGENCE_STRESSES) * 4)
 
     def test_3d_deposit_height(self):
         # L_x = L_z = H for L_y/L_x = 1: H³ = 4/3 π N / ν_b.
@@ -168,7 +173,7 @@ class Pipelines(unittest.TestCase):
             self.assertEqual(summary["study"], "shock3d")
             self.assertAlmostEqual(summary["beta"], 0.75, places=6)
             self.assertEqual(len(summary["packings"]), 2)
-            self.assertEqual(len(summary["convergence"]), 4)
+            self.assertEqual(len(summary["convergence"]), 8)
             self.assertTrue(all(r["converged"] for r in summary["convergence"]))
             claims = {c["claim"]: c["verdict"] for c in summary["claims"]}
             self.assertTrue(any("converged" in k and v == "agrees" for k, v in claims.items()))

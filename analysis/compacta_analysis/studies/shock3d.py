@@ -13,9 +13,10 @@ Numerics: Δt(σ̃) = common.time_step(σ̃, DT0_3D), a quarter of the 2D studie
 likewise SLOW_DT/4), ε = 10⁻³ (the scenario default), rest rule and time limits as in 2D. At the
 2D step the 3D shocks were not converged (Δt/4 raised ν by 0.004 at σ̃ = 0.1 and 10, while Δt/4
 and Δt/8 agree within 0.001: docs/studies.md "3D time step"). Convergence is checked at σ̃ =
-10⁻¹ and 10 (on both sides of the crossover) by repeating every seed's shock with Δt/2 and with
-ε/10: the change of ν, paired by seed, must stay within the seed-to-seed standard deviation of ν
-(convergence_checks).
+10⁻¹ and 10 (on both sides of the crossover) by repeating every seed's shock with Δt/2, ε/10 and
+ε/100: the change of ν, paired by seed, must stay within the seed-to-seed standard deviation of ν
+(convergence_checks). The same shock with another sweep order (solver.seed) gives the scatter of
+the trajectory itself, against which a paired change is read.
 
 Physics: μ = 0.3, μ_r = μ_o = 1 under the neck law (common.MU_O_3D), F_c = 1, d_c = 10⁻³ r.
 """
@@ -34,8 +35,11 @@ from . import common, shock
 SYSTEM = shock.System("3D", 400, 1.0, 0.5)
 QUICK_SYSTEM = shock.System("3D", 40, 1.0, 0.5)
 CONVERGENCE_STRESSES = [0.1, 10.0]
-# (variant name, factor on Δt, factor on ε)
-VARIANTS = [("dt0.5", 0.5, 1.0), ("eps0.1", 1.0, 0.1)]
+# (variant name, factor on Δt, factor on ε, solver.seed offset): the numerics tightened, and
+# ("order") the same numerics with another sweep order, the trajectory's own scatter that a
+# paired change of the numerics is to be read against.
+VARIANTS = [("dt0.5", 0.5, 1.0, 0), ("eps0.1", 1.0, 0.1, 0), ("eps0.01", 1.0, 0.01, 0),
+            ("order", 1.0, 1.0, 1000)]
 DT0 = common.DT0_3D  # shock Δt at σ̃ = 1 [time]
 VMIN_DT = common.SLOW_DT * common.DT_FACTOR_3D  # Δt of the V_min runs [time]
 
@@ -66,13 +70,14 @@ def plan(quick: bool, demo: bool = False) -> shock.Plan:  # noqa: ARG001 (no dem
 
 
 def convergence_specs(sy: shock.System, seed: int, packing: dict, tmax: float) -> list[RunSpec]:
-    """The shocks at CONVERGENCE_STRESSES again with Δt/2 and with ε/10."""
+    """The shocks at CONVERGENCE_STRESSES again with Δt/2, ε/10, ε/100 and another sweep order."""
     out = []
-    for s, (name, fdt, feps) in [(s, v) for s in CONVERGENCE_STRESSES for v in VARIANTS]:
+    for s, (name, fdt, feps, dseed) in [(s, v) for s in CONVERGENCE_STRESSES for v in VARIANTS]:
         sc = scenario_toml.merge(
             common.shock(packing, s, tmax, DT0),
             {"solver": {"time_step": fdt * time_step(s),
-                        "tolerance": feps * common.TOLERANCE}})
+                        "tolerance": feps * common.TOLERANCE,
+                        **({"seed": seed + dseed} if dseed else {})}})
         out.append(RunSpec(f"{sy.name}_s{seed}_{common.sigma_id(s)}_{name}", sc,
                            cost=sy.count * (1 + 0.3 * abs(math.log10(s))) / (fdt * feps**0.3),
                            meta={"system": sy.name, "seed": seed, "kind": "convergence",
@@ -114,7 +119,7 @@ def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dic
     for s in CONVERGENCE_STRESSES:
         sid = common.sigma_id(s)
         base = {k: loaded[i].nu for k in p.seeds if (i := f"{sy.name}_s{k}_{sid}") in loaded}
-        for name, fdt, feps in VARIANTS:
+        for name, fdt, feps, _ in VARIANTS:
             other = {k: loaded[i].nu for k in p.seeds
                      if (i := f"{sy.name}_s{k}_{sid}_{name}") in loaded}
             rel, rel_sem = relative_change_E(base, other, nu_max)
@@ -125,12 +130,15 @@ def convergence_checks(loaded: dict[str, common.Run], p: shock.Plan) -> list[dic
 
 
 def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.Plan) -> None:
-    """Report section and claim of the Δt/2, ε/10 check (shock.analyse's `extra` hook)."""
+    """Report section and claim of the Δt/2, ε/10, ε/100 check (shock.analyse's `extra` hook);
+    the sweep-order variant is reported beside them, not judged: it is the scale of a
+    trajectory's scatter, not a change of the numerics."""
     rows = convergence_checks(loaded, p)
     summary["convergence"] = rows
-    rep.add("## Convergence (Δt/2, ε/10)", "",
-            "Each seed's shock at the stresses below repeated with half the time step and with a "
-            "tenth of the tolerance; change of ν paired by seed (mean ± s.e., largest), "
+    rep.add("## Convergence (Δt/2, ε/10, ε/100)", "",
+            "Each seed's shock at the stresses below repeated with half the time step, with a "
+            "tenth and a hundredth of the tolerance, and (order) with the default numerics but "
+            "another sweep order (solver.seed = seed + 1000); change of ν paired by seed (mean ± s.e., largest), "
             "against the seed-to-seed standard deviation of ν at the default numerics.", "")
     rep.table(["σ̃", "variant", "Δt", "ε", "seeds", "Δν (mean ± s.e.)", "max |Δν|",
                "seed sd of ν", "within seed spread", "Ẽ_variant/Ẽ − 1"],
@@ -138,7 +146,7 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
                 fmt(r["change"], r["change_sem"]), f"{r['change_max']:.2g}",
                 f"{r['seed_sd']:.2g}", "yes" if r["converged"] else "no",
                 fmt(r["E_relative_change"], r["E_relative_change_sem"])] for r in rows])
-    measured = [r for r in rows if r["pairs"]]
+    measured = [r for r in rows if r["pairs"] and r["variant"] != "order"]
     worst = max(measured, key=lambda r: abs(r["change"]), default=None)
     rep.claim(Claim(
         "3D shocks converged in Δt and ε (PHYSICS.md §5)", "required",

@@ -147,12 +147,13 @@ void ContactSet::find_closing_pairs(const NeighbourSearch& search, const Bodies&
                          });
     return it != rows_.end() && it->i == i && it->j == j;
   };
-  // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0.
+  // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0. Tested before
+  // the row lookup (a binary search over the rows): most pairs within the search radius do
+  // not close, and in a collapsing pile the lookups were 70 % of the step (docs/performance.md).
   const auto closes = [&](double gap, double un) {
     return gap + 2.0 * dt * std::min(0.0, un) < 0.0;
   };
   const auto test_disks = [&](std::uint32_t i, std::uint32_t j) {
-    if (has_row(i, j)) return;
     Vec2 d = bodies.pose[j].x - bodies.pose[i].x;
     std::int32_t image = 0;
     if (settings.periodic_x) {
@@ -165,14 +166,13 @@ void ContactSet::find_closing_pairs(const NeighbourSearch& search, const Bodies&
     const Vec2 n = d * (1.0 / dist);
     const double gap = dist - bodies.mass[i].radius - bodies.mass[j].radius;
     const double un = dot(bodies.velocity[j].v - bodies.velocity[i].v, n);
-    if (closes(gap, un)) out.push_back({i, j, image});
+    if (closes(gap, un) && !has_row(i, j)) out.push_back({i, j, image});
   };
   const auto test_wall = [&](std::uint32_t w, std::uint32_t d) {
-    if (has_row(w, d)) return;
     const Vec2 n = bodies.info[w].normal;
     const double gap = dot(bodies.pose[d].x - bodies.pose[w].x, n) - bodies.mass[d].radius;
     const double un = dot(bodies.velocity[d].v - bodies.velocity[w].v, n);
-    if (closes(gap, un)) out.push_back({w, d, 0});
+    if (closes(gap, un) && !has_row(w, d)) out.push_back({w, d, 0});
   };
   for (std::uint32_t a = 0; a < bodies.size(); ++a) {
     const Vec2 va = bodies.velocity[a].v;

@@ -182,7 +182,9 @@ void ContactSet3::find_closing_pairs(const NeighbourSearch3& search, const Bodie
                          });
     return it != rows_.end() && it->i == i && it->j == j;
   };
-  // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0.
+  // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0. Tested before
+  // the row lookup (a binary search over the rows): most pairs within the search radius do
+  // not close, and in a collapsing pile the lookups were 70 % of the step (docs/performance.md).
   const auto closes = [&](double gap, double un) {
     return gap + 2.0 * dt * std::min(0.0, un) < 0.0;
   };
@@ -192,7 +194,6 @@ void ContactSet3::find_closing_pairs(const NeighbourSearch3& search, const Bodie
     return shift == 0.0 ? 0 : (shift > 0.0 ? 1 : -1);
   };
   const auto test_spheres = [&](std::uint32_t i, std::uint32_t j) {
-    if (has_row(i, j)) return;
     const Vec3 raw = bodies.pose[j].x - bodies.pose[i].x;
     CandidatePair3 c{i, j, image(raw.x, box.x, box.period_x), image(raw.z, box.z, box.period_z)};
     const Vec3 d = raw + image_shift(c, box);
@@ -201,14 +202,13 @@ void ContactSet3::find_closing_pairs(const NeighbourSearch3& search, const Bodie
     const Vec3 n = (1.0 / dist) * d;
     const double gap = dist - bodies.mass[i].radius - bodies.mass[j].radius;
     const double un = dot(bodies.velocity[j].v - bodies.velocity[i].v, n);
-    if (closes(gap, un)) out.push_back(c);
+    if (closes(gap, un) && !has_row(i, j)) out.push_back(c);
   };
   const auto test_plane = [&](std::uint32_t p, std::uint32_t s) {
-    if (has_row(p, s)) return;
     const Vec3 n = bodies.info[p].normal;
     const double gap = dot(bodies.pose[s].x - bodies.pose[p].x, n) - bodies.mass[s].radius;
     const double un = dot(bodies.velocity[s].v - bodies.velocity[p].v, n);
-    if (closes(gap, un)) out.push_back({p, s, 0, 0});
+    if (closes(gap, un) && !has_row(p, s)) out.push_back({p, s, 0, 0});
   };
   for (std::uint32_t a = 0; a < bodies.size(); ++a) {
     const Vec3 va = bodies.velocity[a].v;

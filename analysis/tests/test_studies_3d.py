@@ -126,6 +126,22 @@ class Convergence(unittest.TestCase):
         self.assertFalse(c["converged"])
         self.assertFalse(shock3d.paired_change(base, {})["converged"])
 
+    def test_single_runs_beyond_the_seed_spread_are_not_judged_only_the_mean(self):
+        # Seed sd 0.001, but the trajectories scatter by ±0.004 around no change: the mean
+        # (0 ± 0.0018) is within 2 s.e., so converged although one run moved by 4 seed sd.
+        base = {1: 0.530, 2: 0.531, 3: 0.532, 4: 0.531, 5: 0.531}
+        d = {1: 0.004, 2: -0.004, 3: 0.004, 4: -0.004, 5: 0.0}
+        c = shock3d.paired_change(base, {k: v + d[k] for k, v in base.items()})
+        self.assertAlmostEqual(c["change_max"], 0.004)
+        self.assertTrue(c["converged"])
+        # A shift of every run by 3 seed sd with the same scatter is detected.
+        c = shock3d.paired_change(base, {k: v + d[k] + 0.006 for k, v in base.items()})
+        self.assertFalse(c["converged"])
+
+    def test_the_reference_is_the_default_numerics_over_both_sweep_orders(self):
+        pooled = shock3d.default_ensemble({1: 0.50, 2: 0.52, 3: 0.48}, {1: 0.51, 3: 0.47})
+        self.assertEqual(pooled, {1: 0.505, 2: 0.52, 3: 0.475})
+
 
 class Torque(unittest.TestCase):
     def test_table_pairs_by_seed(self):

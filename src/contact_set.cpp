@@ -149,7 +149,8 @@ void ContactSet::find_closing_pairs(const NeighbourSearch& search, const Bodies&
   };
   // Predicted gap (M2) at twice the approach speed: h + 2 Δt min(0, u_n') < 0. Tested before
   // the row lookup (a binary search over the rows): most pairs within the search radius do
-  // not close, and in a collapsing pile the lookups were 70 % of the step (docs/performance.md).
+  // not close; in a collapsing pile this took stage 5b from 31 to 8 ms per step
+  // (docs/performance.md, "The parallel sweep").
   const auto closes = [&](double gap, double un) {
     return gap + 2.0 * dt * std::min(0.0, un) < 0.0;
   };

@@ -179,7 +179,8 @@ def add_convergence(rep, summary: dict, loaded: dict[str, common.Run], p: shock.
         "shock3d_fig6",
         ("agrees" if all(r["converged"] for r in measured) else "disagrees") if measured
         else "not measured",
-        "converged: |mean Δν| ≤ max(2 s.e., seed sd of ν), from the default numerics over two sweep orders"))
+        "converged: |mean Δν| ≤ max(2 s.e., seed sd of ν), from the default numerics over two "
+        "sweep orders"))
 
 
 def run(ctx: common.Context) -> dict:

@@ -58,6 +58,7 @@ class Args {
     if (!std::strcmp(v, "anderson")) return SolverAcceleration::anderson;
     if (!std::strcmp(v, "tresca")) return SolverAcceleration::tresca;
     if (!std::strcmp(v, "mprgp")) return SolverAcceleration::mprgp;
+    if (!std::strcmp(v, "newton")) return SolverAcceleration::newton;
     throw std::invalid_argument(std::string("unknown --acceleration ") + v);
   }
 

@@ -8,9 +8,11 @@
 //   compacta-bench-error [--sigma 1] [--count 1000] [--period 80] [--at 3000] [--mu 0.3]
 //                        [--mu-r 0.1]
 //                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
-//                        [--max-k 1024] [--acceleration none|anderson|tresca|mprgp] [--depth 5]
-//                        [--inner 50]
-// (the accelerations apply to the k-sweep solves, not to the reference).
+//                        [--max-k 1024] [--acceleration none|anderson|tresca|mprgp|newton]
+//                        [--depth 5] [--inner 50] [--interval 8] [--dump FILE --dump-k 32]
+// (the accelerations apply to the k-sweep solves, not to the reference). --dump writes, for the
+// solve with --dump-k sweeps, one line per disk and per contact with its error against the
+// reference (bench/error_structure.py reads it: where the error sits in space and by state).
 #include <cmath>
 #include <cstdio>
 
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
     fixed.acceleration = args.acceleration(SolverAcceleration::none);
     fixed.anderson_depth = args.integer("--depth", fixed.anderson_depth);
     fixed.tresca_sweeps = args.integer("--inner", fixed.tresca_sweeps);
+    fixed.newton_interval = args.integer("--interval", fixed.newton_interval);
     t.set_solver(fixed);
     const StepStats st = t.step();
     double dv = 0.0, dw = 0.0;
@@ -71,6 +74,25 @@ int main(int argc, char** argv) {
       df += std::abs(cs[c].force_n - ref_contacts[c].force_n);
     }
     const double n = static_cast<double>(disks.size());
+    if (const char* dump = args.find("--dump"); dump && k == args.integer("--dump-k", 32)) {
+      // One line per disk ("d x y dvx dvy dw vx_ref vy_ref") and per contact
+      // ("c x y state_ref state_k fn_ref fn_k ft_ref ft_k tr_ref tr_k").
+      std::FILE* f = std::fopen(dump, "w");
+      for (const auto d : disks) {
+        const BodyVelocity& a = t.bodies().velocity[d];
+        const BodyVelocity& b = ref.bodies().velocity[d];
+        const Vec2 x = ref.bodies().pose[d].x;
+        std::fprintf(f, "d %.6f %.6f %.6e %.6e %.6e %.6e %.6e\n", x.x, x.y, a.v.x - b.v.x,
+                     a.v.y - b.v.y, a.w - b.w, b.v.x, b.v.y);
+      }
+      for (std::size_t c = 0; same_rows && c < cs.size(); ++c) {
+        const ContactView& r = ref_contacts[c];
+        std::fprintf(f, "c %.6f %.6f %d %d %.6e %.6e %.6e %.6e %.6e %.6e\n", r.point.x, r.point.y,
+                     r.state, cs[c].state, r.force_n, cs[c].force_n, r.force_t, cs[c].force_t,
+                     r.torque_r, cs[c].torque_r);
+      }
+      std::fclose(f);
+    }
     std::printf("k=%d velocity_error=%.3e spin_error=%.3e force_error=%s%.3e law_residual=%.3e\n",
                 k, dv / n / v_scale, dw / n / v_scale, same_rows ? "" : "(rows differ)",
                 same_rows ? df / f_scale : NAN, st.law_residual_mean);

@@ -4,7 +4,9 @@
 //                        [--threads 1] [--order
 //                        symmetric_y|random_each_sweep|random_each_step|fixed]
 //                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]
-//                        [--acceleration none|anderson|tresca|mprgp] [--depth 5] [--inner 50]
+//                        [--acceleration none|anderson|tresca|mprgp|newton] [--depth 5] [--inner
+//                        50]
+//                        [--interval 8]
 //                        [--solver-seed 0]
 //                        [--dt 5e-3] [--max-steps 200000]
 // Prints one line of key=value pairs.
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
   bs.solver.acceleration = args.acceleration(bs.solver.acceleration);
   bs.solver.anderson_depth = args.integer("--depth", bs.solver.anderson_depth);
   bs.solver.tresca_sweeps = args.integer("--inner", bs.solver.tresca_sweeps);
+  bs.solver.newton_interval = args.integer("--interval", bs.solver.newton_interval);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
   bs.time_step = args.real("--dt", bs.time_step);
   if (const char* r = args.find("--rest-rule")) {

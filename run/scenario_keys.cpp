@@ -333,7 +333,7 @@ std::vector<ScenarioKey> make_keys() {
       [](Scenario& s) -> SolverMethod& { return s.solver.method; }, options_of<SolverMethod>()));
   k.push_back(choice<SolverAcceleration>(
       "solver.acceleration",
-      "acceleration of the sweeps: none, anderson, tresca or mprgp (same solutions)",
+      "acceleration of the sweeps: none, anderson, tresca, mprgp or newton (same solutions)",
       [](Scenario& s) -> SolverAcceleration& { return s.solver.acceleration; },
       options_of<SolverAcceleration>()));
   k.push_back(integer<int>(
@@ -351,6 +351,16 @@ std::vector<ScenarioKey> make_keys() {
   k.push_back(integer<int>(
       "solver.tresca_sweeps", "1", tresca.help,
       [](Scenario& s) -> int& { return s.solver.tresca_sweeps; }, tresca.lo, tresca.hi));
+  const auto newton_interval = field_text(solver_fields, "newton_interval");
+  k.push_back(integer<int>(
+      "solver.newton_interval", "1", newton_interval.help,
+      [](Scenario& s) -> int& { return s.solver.newton_interval; }, newton_interval.lo,
+      newton_interval.hi));
+  const auto newton_reg = field_text(solver_fields, "newton_regularisation");
+  k.push_back(real(
+      "solver.newton_regularisation", "1", newton_reg.help,
+      [](Scenario& s) -> double& { return s.solver.newton_regularisation; }, newton_reg.lo,
+      newton_reg.hi));
   k.push_back(boolean("solver.law_residual", field_text(solver_fields, "law_residual").help,
                       [](Scenario& s) -> bool& { return s.solver.law_residual; }));
   const auto strip_rows = field_text(solver_fields, "strip_rows");

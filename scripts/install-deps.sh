@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(g++ make cmake ninja-build pkg-config libgtest-dev libgmock-dev libbenchmark-dev
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libcairo2-dev
           python3-numpy python3-scipy python3-matplotlib python3-vtk9
+          libeigen3-dev  # sparse LDLT of the Newton correction (src/solver_newton.cpp)
           pybind11-dev python3-dev  # the Python module compacta (python/, docs/python.md)
           clang libclang-rt-14-dev  # clang + libFuzzer: the fuzz targets (fuzz/)
           openmpi-bin python3-mpi4py)

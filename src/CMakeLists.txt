@@ -7,6 +7,7 @@
 #   solver           stage 5: the contact problem; solver_kernel the one row update and stopping
 #                    rule; solver_sweep the iteration; solver_sequential and solver_strips the
 #                    orderings (one thread, parallel strips); solver_anderson the acceleration;
+#                    solver_newton the Newton correction of the normal impulses;
 #                    thread_team the threads of the strips
 #   world            the library API
 add_library(compacta_engine
@@ -19,6 +20,7 @@ add_library(compacta_engine
   neighbour_search_3d.cpp
   solver.cpp
   solver_anderson.cpp
+  solver_newton.cpp
   solver_mprgp.cpp
   solver_sequential.cpp
   solver_strips.cpp
@@ -33,3 +35,6 @@ target_include_directories(compacta_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Threads of the strip sweep (thread_team.cpp).
 find_package(Threads REQUIRED)
 target_link_libraries(compacta_engine PUBLIC Threads::Threads)
+# Sparse LDLᵀ of the Newton correction (solver_newton.cpp): Eigen, header-only (libeigen3-dev).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(compacta_engine PRIVATE Eigen3::Eigen)

@@ -69,6 +69,9 @@ enum class SolverAcceleration : std::uint8_t {
   // constraints, solved by MPRGP (projected conjugate gradients, solver_mprgp.hpp); each frozen
   // solve is followed by plain sweeps under the live thresholds, which the stopping rule tests.
   mprgp,
+  // Plain sweeps with, after every `newton_interval` sweeps, a Newton step on the normal
+  // impulses of the closed compressive rows, the rest held (sparse LDLᵀ, solver_newton.hpp).
+  newton,
 };
 
 struct SolverSettings {
@@ -80,7 +83,9 @@ struct SolverSettings {
   std::uint64_t seed = 1;  // seed of the sweep order, apart from the packing's
   SolverMethod method = SolverMethod::sequential;
   SolverAcceleration acceleration = SolverAcceleration::none;
-  int anderson_depth = 5;  // sweeps mixed by Anderson acceleration [1]
+  int anderson_depth = 5;               // sweeps mixed by Anderson acceleration [1]
+  int newton_interval = 8;              // newton: sweeps between two corrections [1]
+  double newton_regularisation = 1e-6;  // newton: δ of (W_AA + δ diag W_AA) (M11d) [1]
   int tresca_sweeps = 50;  // tresca, mprgp: cap on the sweeps (products) of one frozen problem [1]
   // Compute the contact-law residual at the end of every solve (SolveStats::law_residual_*):
   // one extra pass over the rows.

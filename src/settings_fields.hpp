@@ -90,7 +90,8 @@ inline constexpr const char* kNeckFormationNames[] = {"on_contact", "within_rang
 inline constexpr const char* kSweepOrderNames[] = {"random_each_sweep", "random_each_step", "fixed",
                                                    "symmetric_y"};
 inline constexpr const char* kSolverMethodNames[] = {"sequential", "strips"};
-inline constexpr const char* kSolverAccelerationNames[] = {"none", "anderson", "tresca", "mprgp"};
+inline constexpr const char* kSolverAccelerationNames[] = {"none", "anderson", "tresca", "mprgp",
+                                                           "newton"};
 
 template <class E>
 struct EnumNames;
@@ -185,8 +186,9 @@ inline constexpr auto solver_fields = std::make_tuple(
         "solver.method"},
     SettingsField<SolverSettings, SolverAcceleration>{
         "acceleration", &SolverSettings::acceleration, "-",
-        "acceleration of the sweeps: none, anderson, tresca or mprgp (the same solutions)", 0, 0,
-        "solver.acceleration"},
+        "acceleration of the sweeps: none, anderson, tresca, mprgp or newton (the same "
+        "solutions)",
+        0, 0, "solver.acceleration"},
     SettingsField<SolverSettings, int>{"anderson_depth", &SolverSettings::anderson_depth, "1",
                                        "sweeps mixed by Anderson acceleration", 1, 64,
                                        "solver.anderson_depth"},
@@ -194,6 +196,14 @@ inline constexpr auto solver_fields = std::make_tuple(
         "tresca_sweeps", &SolverSettings::tresca_sweeps, "1",
         "tresca, mprgp: cap on the sweeps (products) of one frozen-threshold problem", 1, 1e8,
         "solver.tresca_sweeps"},
+    SettingsField<SolverSettings, int>{
+        "newton_interval", &SolverSettings::newton_interval, "1",
+        "newton: plain sweeps between two Newton corrections of the normal impulses", 1, 1e8,
+        "solver.newton_interval"},
+    SettingsField<SolverSettings, double>{
+        "newton_regularisation", &SolverSettings::newton_regularisation, "1",
+        "newton: relative diagonal added to the normal Delassus matrix before its factorization",
+        0.0, 1.0, "solver.newton_regularisation"},
     SettingsField<SolverSettings, bool>{
         "law_residual", &SolverSettings::law_residual, "-",
         "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0,

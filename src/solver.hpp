@@ -31,8 +31,10 @@ struct SolveStats {
   // SolverSettings::law_residual is set (one extra pass over the rows), else 0.
   double law_residual_max = 0.0;
   double law_residual_mean = 0.0;
-  int accelerated = 0;  // Anderson steps accepted this step; mprgp: products with W
-  int restarts = 0;     // Anderson restarts (an extrapolation rejected); mprgp: frozen solves
+  int accelerated =
+      0;  // Anderson steps accepted this step; mprgp: products with W; newton: corrections kept
+  int restarts = 0;  // Anderson restarts (an extrapolation rejected); mprgp: frozen solves;
+                     // newton: factorizations
 };
 
 // Everything a solver variant reads and writes, passed explicitly (no globals); one for each

@@ -4,6 +4,7 @@
 
 #include "solver_anderson.hpp"
 #include "solver_mprgp.hpp"
+#include "solver_newton.hpp"
 
 namespace compacta {
 
@@ -96,6 +97,41 @@ SolveStats iterate_mprgp(Sweep& sweep, SolverContext& ctx) {
   return stats;
 }
 
+// SolverAcceleration::newton: plain sweeps, each tested by the stopping rule; after every
+// `newton_interval` sweeps that do not converge, one Newton correction of the normal impulses
+// (solver_newton.hpp, M11d). The correction's solves count in `accelerated`, its
+// factorizations in `restarts`, the steps it undid nowhere (they cost one pass).
+SolveStats iterate_newton(Sweep& sweep, SolverContext& ctx) {
+  const SolverSettings& s = ctx.settings;
+  SolveStats stats;
+  stats.converged = false;
+  thread_local NormalNewton newton;
+  newton.begin();
+  NewtonStats ns;
+  const double rows = static_cast<double>(sweep.rows().size());
+  double negligible = 0.0;
+  while (stats.sweeps < s.max_sweeps) {
+    const SweepSums sums = sweep.sweep(true, negligible);
+    ++stats.sweeps;
+    const double scale = sums.scale();
+    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
+    negligible = s.tolerance * scale / rows;
+    if (sweep_converged(sums, stats.sweeps, s, [&] {
+          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+        })) {
+      stats.converged = true;
+      break;
+    }
+    if (stats.sweeps % s.newton_interval != 0 || stats.sweeps >= s.max_sweeps) continue;
+    newton.correct(sweep.rows(), sweep.states(), ctx.velocity, ctx.mass, s.newton_regularisation,
+                   ns);
+  }
+  stats.accelerated = ns.corrections;
+  stats.restarts = ns.factorizations;
+  finish(stats, sweep, ctx);
+  return stats;
+}
+
 }  // namespace
 
 SolveStats iterate(Sweep3& sweep, SolverContext3& ctx) {
@@ -106,6 +142,7 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
   if (s.acceleration == SolverAcceleration::none) return iterate_plain(sweep, ctx);
   if (s.acceleration == SolverAcceleration::mprgp) return iterate_mprgp(sweep, ctx);
+  if (s.acceleration == SolverAcceleration::newton) return iterate_newton(sweep, ctx);
   SolveStats stats;
   stats.converged = false;
   const bool accelerate = s.acceleration != SolverAcceleration::none;

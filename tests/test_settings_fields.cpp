@@ -311,7 +311,7 @@ TEST(SettingsFields, EnumNamesAreTheScenarioKeysChoices) {
   // The scenario's choices of an engine enum are its names, in the order of its values.
   for (const ScenarioKey& k : scenario_keys()) {
     if (k.path == "solver.acceleration") {
-      EXPECT_EQ(k.type, "one of none|anderson|tresca|mprgp");
+      EXPECT_EQ(k.type, "one of none|anderson|tresca|mprgp|newton");
     }
     if (k.path == "solver.order") {
       EXPECT_EQ(k.type, "one of random_each_sweep|random_each_step|fixed|symmetric_y");
@@ -319,6 +319,7 @@ TEST(SettingsFields, EnumNamesAreTheScenarioKeysChoices) {
   }
   EXPECT_STREQ(enum_name(SolverAcceleration::tresca), "tresca");
   EXPECT_STREQ(enum_name(SolverAcceleration::mprgp), "mprgp");
+  EXPECT_STREQ(enum_name(SolverAcceleration::newton), "newton");
   EXPECT_STREQ(enum_name(NeckFormation::within_range), "within_range");
   EXPECT_STREQ(enum_name(RollingLaw::neck), "neck");
 }

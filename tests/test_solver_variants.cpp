@@ -33,7 +33,8 @@ std::vector<Variant> all_variants() {
       {SolverAcceleration::none, "none"},
       {SolverAcceleration::anderson, "anderson"},
       {SolverAcceleration::tresca, "tresca"},
-      {SolverAcceleration::mprgp, "mprgp"}};
+      {SolverAcceleration::mprgp, "mprgp"},
+      {SolverAcceleration::newton, "newton"}};
   for (const auto& [method, mname] : {std::pair{SolverMethod::sequential, "sequential"},
                                       std::pair{SolverMethod::strips, "strips"}}) {
     for (const auto& [order, oname] : orders) {
@@ -181,6 +182,48 @@ TEST(SolverVariants, MprgpSolvesAFrictionlessColumnInAboutOneProductPerContact) 
   EXPECT_GT(sweeps[0], 10 * sweeps[1]);
 }
 
+// The Newton correction (M11d) on the same frictionless column: the n normal rows are the
+// active set from the first sweep on, W_AA is the column's whole normal problem, so one
+// correction after `newton_interval` = 2 sweeps lands on the exact impulses (to the
+// regularisation δ = 10⁻¹², far below ε) and the next sweep confirms them: 3 sweeps, against
+// thousands of plain Gauss–Seidel.
+TEST(SolverVariants, NewtonCorrectionSolvesAFrictionlessColumnInOneStep) {
+  const int n = 20;
+  int sweeps[2] = {0, 0};
+  for (const SolverAcceleration acc : {SolverAcceleration::none, SolverAcceleration::newton}) {
+    SCOPED_TRACE(static_cast<int>(acc));
+    WorldSettings ws;
+    ws.time_step = 1e-2;
+    ws.gravity = {0.0, -kG};
+    ws.solver.warm_start = false;
+    ws.solver.tolerance = 1e-10;
+    ws.solver.max_sweeps = 100000;
+    ws.solver.order = SweepOrder::fixed;
+    ws.solver.acceleration = acc;
+    ws.solver.newton_interval = 2;
+    ws.solver.newton_regularisation = 1e-12;
+    World w(ws);
+    const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
+    std::vector<BodyId> disks;
+    for (int k = 0; k < n; ++k) {
+      disks.push_back(
+          w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
+    }
+    const StepStats st = w.step();
+    ASSERT_TRUE(st.converged);
+    sweeps[acc == SolverAcceleration::newton ? 1 : 0] = st.sweeps;
+    const double weight = w.mass(disks[0]) * kG;
+    for (int k = 0; k < n; ++k) {
+      const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
+      EXPECT_NEAR(normal_force(w, below, disks[static_cast<std::size_t>(k)]), (n - k) * weight,
+                  1e-7 * n * weight)
+          << "contact " << k;
+    }
+  }
+  EXPECT_LE(sweeps[1], 4);
+  EXPECT_GT(sweeps[0], 100 * sweeps[1]);
+}
+
 // The contact-law residual bounds the force error. A frictionless column of n disks resting on
 // the floor, solved in one step from zero impulses (no warm start) with a fixed number of sweeps:
 // the exact impulses are P_k = (n − k) m g Δt. Every contact stays compressive, so the iterate's
@@ -265,8 +308,8 @@ TEST(ContactLawResidual, BoundsTheForceErrorOfAColumnAtEverySweepCount) {
 
 // Same seed, same bits, for any thread count, with the accelerators too.
 TEST(SolverVariants, AcceleratedStripsGiveTheSameBitsForAnyThreadCount) {
-  for (const SolverAcceleration acc :
-       {SolverAcceleration::anderson, SolverAcceleration::tresca, SolverAcceleration::mprgp}) {
+  for (const SolverAcceleration acc : {SolverAcceleration::anderson, SolverAcceleration::tresca,
+                                       SolverAcceleration::mprgp, SolverAcceleration::newton}) {
     std::vector<std::vector<double>> ys;
     for (const int threads : {1, 2, 3}) {
       WorldSettings ws;

@@ -31,6 +31,8 @@
 #                     pile; SHOCK: both codes' shock compactions)
 #   THREADS=2         threads of the parallel-sweep case
 #   BUILD=dir         compacta build folder (default build/bench)
+#   SHOCK_TOLERANCE, SHOCK_DT, SHOCK_METHOD, SHOCK_ACCELERATION   the shock scenario's solver
+#                     (default: the scenario defaults, sequential, none)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -134,6 +136,7 @@ time_step = ${SHOCK_DT:-1e-2}
 tolerance = ${SHOCK_TOLERANCE:-1e-3}
 max_sweeps = 100000
 method = "${SHOCK_METHOD:-sequential}"
+acceleration = "${SHOCK_ACCELERATION:-none}"
 [output]
 series_interval = 1.0
 profile_interval = 0.0

@@ -59,6 +59,22 @@ SolveStats iterate_plain(SweepT& sweep, Context& ctx) {
   return stats;
 }
 
+// One plain sweep with its sums, tested by the stopping rule (M11): counts the sweep, sets the
+// residual and the negligible impulse of the next sweep (ε Σ|P|/M); true when it converged.
+bool tested_sweep(Sweep& sweep, SolverContext& ctx, SolveStats& stats, double& negligible,
+                  SweepSums& sums) {
+  const SolverSettings& s = ctx.settings;
+  sums = sweep.sweep(true, negligible);
+  ++stats.sweeps;
+  const double scale = sums.scale();
+  stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
+  negligible = s.tolerance * scale / static_cast<double>(sweep.rows().size());
+  stats.converged = sweep_converged(sums, stats.sweeps, s, [&] {
+    return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+  });
+  return stats.converged;
+}
+
 // SolverAcceleration::mprgp: plain sweeps under the live law, tested by the stopping rule; when
 // a sweep still changes the impulses by more than ε, the thresholds are frozen at its normal
 // impulses and the frozen problem is solved by MPRGP to a quarter of that tolerance. Every
@@ -70,20 +86,11 @@ SolveStats iterate_mprgp(Sweep& sweep, SolverContext& ctx) {
   stats.converged = false;
   std::vector<FrozenBounds>& bounds = tresca_bounds();
   thread_local Mprgp mprgp;
-  const double rows = static_cast<double>(sweep.rows().size());
   double negligible = 0.0;
+  SweepSums sums;
   while (stats.sweeps < s.max_sweeps) {
-    const SweepSums sums = sweep.sweep(true, negligible);
-    ++stats.sweeps;
+    if (tested_sweep(sweep, ctx, stats, negligible, sums)) break;
     const double scale = sums.scale();
-    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
-    negligible = s.tolerance * scale / rows;
-    if (sweep_converged(sums, stats.sweeps, s, [&] {
-          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-        })) {
-      stats.converged = true;
-      break;
-    }
     if (sums.change <= s.tolerance * scale || stats.sweeps >= s.max_sweeps) continue;
     freeze_bounds(sweep.rows(), bounds);
     const MprgpStats m =
@@ -108,20 +115,10 @@ SolveStats iterate_newton(Sweep& sweep, SolverContext& ctx) {
   thread_local NormalNewton newton;
   newton.begin();
   NewtonStats ns;
-  const double rows = static_cast<double>(sweep.rows().size());
   double negligible = 0.0;
+  SweepSums sums;
   while (stats.sweeps < s.max_sweeps) {
-    const SweepSums sums = sweep.sweep(true, negligible);
-    ++stats.sweeps;
-    const double scale = sums.scale();
-    stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
-    negligible = s.tolerance * scale / rows;
-    if (sweep_converged(sums, stats.sweeps, s, [&] {
-          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-        })) {
-      stats.converged = true;
-      break;
-    }
+    if (tested_sweep(sweep, ctx, stats, negligible, sums)) break;
     if (stats.sweeps % s.newton_interval != 0 || stats.sweeps >= s.max_sweeps) continue;
     newton.correct(sweep.rows(), sweep.states(), ctx.velocity, ctx.mass, s.newton_regularisation,
                    ns);

@@ -138,90 +138,66 @@ TEST(SolverVariants, EveryVariantHoldsAHangingChainWithTheTensionOfTheWeightBelo
   }
 }
 
-// Conjugate gradients where Gauss–Seidel crawls: a frictionless column of n disks on the floor,
-// solved in one step from zero impulses (no warm start) to ε = 10⁻¹⁰. Its Delassus matrix is the
-// 1D Laplacian (condition number ~ n²): the sweeps need of the order of n² iterations, while
-// MPRGP on the n free normal rows (the frictionless tangential rows are fixed at zero) ends in
-// at most n conjugate-gradient products in exact arithmetic. Both give the exact impulses
-// (n − k) m g Δt.
-TEST(SolverVariants, MprgpSolvesAFrictionlessColumnInAboutOneProductPerContact) {
-  const int n = 20;
-  const double dt = 1e-2;
-  int sweeps[2] = {0, 0};
-  for (const SolverAcceleration acc : {SolverAcceleration::none, SolverAcceleration::mprgp}) {
-    SCOPED_TRACE(static_cast<int>(acc));
-    WorldSettings ws;
-    ws.time_step = dt;
-    ws.gravity = {0.0, -kG};
-    ws.solver.warm_start = false;
-    ws.solver.tolerance = 1e-10;
-    ws.solver.max_sweeps = 100000;
-    ws.solver.tresca_sweeps = 1000;
-    ws.solver.order = SweepOrder::fixed;
-    ws.solver.acceleration = acc;
-    World w(ws);
-    const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
-    std::vector<BodyId> disks;
-    for (int k = 0; k < n; ++k) {
-      disks.push_back(
-          w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
-    }
-    const StepStats st = w.step();
-    ASSERT_TRUE(st.converged);
-    sweeps[acc == SolverAcceleration::mprgp ? 1 : 0] = st.sweeps;
-    const double weight = w.mass(disks[0]) * kG;
-    for (int k = 0; k < n; ++k) {
-      const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
-      EXPECT_NEAR(normal_force(w, below, disks[static_cast<std::size_t>(k)]), (n - k) * weight,
-                  1e-7 * n * weight)
-          << "contact " << k;
-    }
+// A frictionless column of n disks on the floor, solved in one step from zero impulses (no warm
+// start) to ε = 10⁻¹⁰ with the given solver settings: checks the exact impulses (n − k) m g Δt
+// and returns the sweeps the step took.
+int sweeps_for_a_frictionless_column(int n, const SolverSettings& solver) {
+  WorldSettings ws;
+  ws.time_step = 1e-2;
+  ws.gravity = {0.0, -kG};
+  ws.solver = solver;
+  ws.solver.warm_start = false;
+  ws.solver.tolerance = 1e-10;
+  ws.solver.max_sweeps = 100000;
+  ws.solver.order = SweepOrder::fixed;
+  World w(ws);
+  const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
+  std::vector<BodyId> disks;
+  for (int k = 0; k < n; ++k) {
+    disks.push_back(w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
   }
-  // one sweep, at most n products (plus round-off slack), and the closing sweeps
-  EXPECT_LE(sweeps[1], 1 + n + 5 + 3);
-  EXPECT_GT(sweeps[0], 10 * sweeps[1]);
+  const StepStats st = w.step();
+  EXPECT_TRUE(st.converged);
+  const double weight = w.mass(disks[0]) * kG;
+  for (int k = 0; k < n; ++k) {
+    const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
+    EXPECT_NEAR(normal_force(w, below, disks[static_cast<std::size_t>(k)]), (n - k) * weight,
+                1e-7 * n * weight)
+        << "contact " << k;
+  }
+  return st.sweeps;
 }
 
-// The Newton correction (M11d) on the same frictionless column: the n normal rows are the
-// active set from the first sweep on, W_AA is the column's whole normal problem, so one
-// correction after `newton_interval` = 2 sweeps lands on the exact impulses (to the
-// regularisation δ = 10⁻¹², far below ε) and the next sweep confirms them: 3 sweeps, against
-// thousands of plain Gauss–Seidel.
+// Conjugate gradients where Gauss–Seidel crawls: the column's Delassus matrix is the 1D
+// Laplacian (condition number ~ n²): the sweeps need of the order of n² iterations, while MPRGP
+// on the n free normal rows (the frictionless tangential rows are fixed at zero) ends in at most
+// n conjugate-gradient products in exact arithmetic. Both give the exact impulses.
+TEST(SolverVariants, MprgpSolvesAFrictionlessColumnInAboutOneProductPerContact) {
+  const int n = 20;
+  SolverSettings mprgp;
+  mprgp.acceleration = SolverAcceleration::mprgp;
+  mprgp.tresca_sweeps = 1000;
+  const int plain = sweeps_for_a_frictionless_column(n, {});
+  const int accelerated = sweeps_for_a_frictionless_column(n, mprgp);
+  // one sweep, at most n products (plus round-off slack), and the closing sweeps
+  EXPECT_LE(accelerated, 1 + n + 5 + 3);
+  EXPECT_GT(plain, 10 * accelerated);
+}
+
+// The Newton correction (M11d) on the same column: the n normal rows are the active set from
+// the first sweep on, W_AA is the column's whole normal problem, so one correction after
+// `newton_interval` = 2 sweeps lands on the exact impulses (to the regularisation δ = 10⁻¹², far
+// below ε) and the next sweep confirms them: 3 sweeps, against thousands of plain Gauss–Seidel.
 TEST(SolverVariants, NewtonCorrectionSolvesAFrictionlessColumnInOneStep) {
   const int n = 20;
-  int sweeps[2] = {0, 0};
-  for (const SolverAcceleration acc : {SolverAcceleration::none, SolverAcceleration::newton}) {
-    SCOPED_TRACE(static_cast<int>(acc));
-    WorldSettings ws;
-    ws.time_step = 1e-2;
-    ws.gravity = {0.0, -kG};
-    ws.solver.warm_start = false;
-    ws.solver.tolerance = 1e-10;
-    ws.solver.max_sweeps = 100000;
-    ws.solver.order = SweepOrder::fixed;
-    ws.solver.acceleration = acc;
-    ws.solver.newton_interval = 2;
-    ws.solver.newton_regularisation = 1e-12;
-    World w(ws);
-    const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
-    std::vector<BodyId> disks;
-    for (int k = 0; k < n; ++k) {
-      disks.push_back(
-          w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
-    }
-    const StepStats st = w.step();
-    ASSERT_TRUE(st.converged);
-    sweeps[acc == SolverAcceleration::newton ? 1 : 0] = st.sweeps;
-    const double weight = w.mass(disks[0]) * kG;
-    for (int k = 0; k < n; ++k) {
-      const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
-      EXPECT_NEAR(normal_force(w, below, disks[static_cast<std::size_t>(k)]), (n - k) * weight,
-                  1e-7 * n * weight)
-          << "contact " << k;
-    }
-  }
-  EXPECT_LE(sweeps[1], 4);
-  EXPECT_GT(sweeps[0], 100 * sweeps[1]);
+  SolverSettings newton;
+  newton.acceleration = SolverAcceleration::newton;
+  newton.newton_interval = 2;
+  newton.newton_regularisation = 1e-12;
+  const int plain = sweeps_for_a_frictionless_column(n, {});
+  const int accelerated = sweeps_for_a_frictionless_column(n, newton);
+  EXPECT_LE(accelerated, 4);
+  EXPECT_GT(plain, 100 * accelerated);
 }
 
 // The contact-law residual bounds the force error. A frictionless column of n disks resting on

@@ -110,15 +110,15 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
   saved_.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
     SolverRow& r = rows[active_[k]];
+    const std::uint8_t state = states[active_[k]];
     saved_[3 * k] = r.pn;
     saved_[3 * k + 1] = r.pt;
     saved_[3 * k + 2] = r.pr;
-    if (!active_row(r, states[active_[k]])) continue;
+    if (!active_row(r, state)) continue;
     const double pn =
         std::max(r.pn + f.solution[static_cast<std::int64_t>(k)], -r.cohesion_impulse);
     const double phat = pn + r.cohesion_impulse;
     const double bt = r.mu * phat, br = rolling_bound(r, phat);
-    const std::uint8_t state = states[active_[k]];
     const double pt = std::clamp((state & kSliding) ? std::copysign(bt, r.pt) : r.pt, -bt, bt);
     const double pr = std::clamp((state & kRolling) ? std::copysign(br, r.pr) : r.pr, -br, br);
     apply_impulse<true>(r, velocity[r.i], velocity[r.j], mass[r.i], mass[r.j], pn - r.pn, pt - r.pt,
@@ -139,7 +139,6 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     ++stats.corrections;
     return;
   }
-  ++stats.rejected;
   for (std::size_t k = n; k-- > 0;) {
     SolverRow& r = rows[active_[k]];
     apply_impulse<true>(r, velocity[r.i], velocity[r.j], mass[r.i], mass[r.j], saved_[3 * k] - r.pn,

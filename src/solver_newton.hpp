@@ -27,8 +27,7 @@ namespace compacta {
 
 struct NewtonStats {
   int factorizations = 0;
-  int corrections = 0;  // steps kept
-  int rejected = 0;     // steps undone (they raised the energy)
+  int corrections = 0;  // steps kept (the others were undone: they raised the energy)
 };
 
 class NormalNewton {

@@ -106,8 +106,8 @@ SolveStats iterate_mprgp(Sweep& sweep, SolverContext& ctx) {
 
 // SolverAcceleration::newton: plain sweeps, each tested by the stopping rule; after every
 // `newton_interval` sweeps that do not converge, one Newton correction of the normal impulses
-// (solver_newton.hpp, M11d). The correction's solves count in `accelerated`, its
-// factorizations in `restarts`, the steps it undid nowhere (they cost one pass).
+// (solver_newton.hpp, M11d). The corrections kept count in `accelerated`, the factorizations
+// in `restarts`.
 SolveStats iterate_newton(Sweep& sweep, SolverContext& ctx) {
   const SolverSettings& s = ctx.settings;
   SolveStats stats;

@@ -86,13 +86,18 @@ inline const char* order_name(SweepOrder o) {
 }
 
 // The scene flags every shock benchmark takes, each defaulting to what `bs` holds:
-// --sigma σ̃, --count N, --period L_x, --mu μ, --mu-r μ_r.
+// --sigma σ̃, --count N, --period L_x, --mu μ, --mu-r μ_r, --rolling-law load|neck.
 inline void read_shock_scene(const Args& args, ShockBenchSettings& bs) {
   bs.stress_tilde = args.real("--sigma", bs.stress_tilde);
   bs.count = args.integer("--count", bs.count);
   bs.period_x = args.real("--period", bs.period_x);
   bs.friction = args.real("--mu", bs.friction);
   bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
+  if (const char* v = args.find("--rolling-law")) {
+    const std::string law = v;
+    if (law != "load" && law != "neck") throw std::invalid_argument("unknown --rolling-law " + law);
+    bs.rolling_law = law == "neck" ? RollingLaw::neck : RollingLaw::load;
+  }
 }
 
 }  // namespace compacta::bench

@@ -6,10 +6,11 @@
 // |v_y| and the mean |R_n| of the reference) and the contact-law residual (M11b)
 // (docs/performance.md, "What keeps the sweeps per step high").
 //   compacta-bench-error [--sigma 1] [--count 1000] [--period 80] [--at 3000] [--mu 0.3]
-//                        [--mu-r 0.1]
+//                        [--mu-r 0.1] [--rolling-law load|neck]
 //                        [--order random_each_sweep|symmetric_y|...] [--ref-sweeps 20000]
 //                        [--max-k 1024] [--acceleration none|anderson|tresca|mprgp|newton]
-//                        [--depth 5] [--inner 50] [--interval 8] [--dump FILE --dump-k 32]
+//                        [--depth 5] [--inner 50] [--interval 8] [--regularisation 1e-6] [--dump
+//                        FILE --dump-k 32]
 // (the accelerations apply to the k-sweep solves, not to the reference). --dump writes, for the
 // solve with --dump-k sweeps, one line per disk and per contact with its error against the
 // reference (bench/error_structure.py reads it: where the error sits in space and by state).
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     fixed.anderson_depth = args.integer("--depth", fixed.anderson_depth);
     fixed.tresca_sweeps = args.integer("--inner", fixed.tresca_sweeps);
     fixed.newton_interval = args.integer("--interval", fixed.newton_interval);
+    fixed.newton_regularisation = args.real("--regularisation", fixed.newton_regularisation);
     t.set_solver(fixed);
     const StepStats st = t.step();
     double dv = 0.0, dw = 0.0;

@@ -6,9 +6,10 @@
 //                        [--tolerance 1e-4] [--max-sweeps 1000] [--seed 12345]
 //                        [--acceleration none|anderson|tresca|mprgp|newton] [--depth 5] [--inner
 //                        50]
-//                        [--interval 8]
+//                        [--interval 8] [--regularisation 1e-6] [--damped-regularisation 1e-2]
 //                        [--solver-seed 0]
-//                        [--dt 5e-3] [--max-steps 200000]
+//                        [--dt 5e-3] [--max-steps 200000] [--rolling-law load|neck] [--mu-r 0.1]
+// (defaults: the scenario defaults, acceleration newton; the load rolling law of the LAMMPS peer)
 // Prints one line of key=value pairs.
 #include <sys/resource.h>
 
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
   bs.solver.anderson_depth = args.integer("--depth", bs.solver.anderson_depth);
   bs.solver.tresca_sweeps = args.integer("--inner", bs.solver.tresca_sweeps);
   bs.solver.newton_interval = args.integer("--interval", bs.solver.newton_interval);
+  bs.solver.newton_regularisation = args.real("--regularisation", bs.solver.newton_regularisation);
+  bs.solver.newton_damped_regularisation =
+      args.real("--damped-regularisation", bs.solver.newton_damped_regularisation);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
   bs.time_step = args.real("--dt", bs.time_step);
   if (const char* r = args.find("--rest-rule")) {

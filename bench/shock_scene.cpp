@@ -16,6 +16,7 @@ Scenario shock_scenario(const ShockBenchSettings& s) {
   sc.box.period_x = s.period_x;
   sc.particles = {
       .friction = s.friction, .rolling_friction = s.rolling_friction, .cohesion_force = 1.0};
+  sc.particles.rolling_law = s.rolling_law;
   sc.piston.mass_ratio = s.piston_ratio;
   sc.protocol.kind = ProtocolKind::shock;
   sc.protocol.stress = s.stress_tilde;

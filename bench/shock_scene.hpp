@@ -26,6 +26,7 @@ struct ShockBenchSettings {
   double time_step = Scenario{}.time_step;    // Δt [time], the scenario default
   double friction = 0.3;                      // μ [1]
   double rolling_friction = 0.1;              // μ_r [1]
+  RollingLaw rolling_law = RollingLaw::load;  // as the LAMMPS peer (the scenarios' default: neck)
   SolverSettings solver = Scenario{}.solver;  // the scenario defaults
   RestRule rest_rule = ProtocolSpec{}.rest_rule;
 };

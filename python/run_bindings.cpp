@@ -51,6 +51,8 @@ void scenario_set(Scenario& s, const std::string& path, const py::handle& value)
   } else {
     error = "expected a bool, int, float or str";
   }
+  // Set, as a file's key is (line 0: no file): the defaults that follow other keys leave it.
+  if (error.empty()) s.key_lines[path] = 0;
   if (!error.empty()) {
     throw ScenarioError({ScenarioIssue{.file = s.source_file.empty() ? "<python>" : s.source_file,
                                        .line = 0,

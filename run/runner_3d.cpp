@@ -71,7 +71,9 @@ double level_stress_tilde(const Scenario& s, int level) {
 
 class Run3 {
  public:
-  Run3(const Scenario& s, const RunOptions& o) : s_(s), o_(o), dir_(o.out_dir) {}
+  Run3(const Scenario& s, const RunOptions& o) : s_(s), o_(o), dir_(o.out_dir) {
+    apply_3d_solver_default(s_);  // a scenario built in code (Python) has no file to read
+  }
   int start();
 
  private:

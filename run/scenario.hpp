@@ -141,4 +141,14 @@ inline double sigma_of(const Scenario& s, double sigma_tilde) {
   return sigma_tilde * s.particles.cohesion_force / (s.dimension == 3 ? r * r : r);
 }
 
+// The scenario default solver.acceleration (newton) is a 2D method: a 3D scenario that holds it
+// without naming it (no solver.acceleration key) gets none (docs/settings.md); one that names an
+// acceleration other than none is refused by the 3D run.
+inline void apply_3d_solver_default(Scenario& s) {
+  if (s.dimension == 3 && s.solver.acceleration == SolverAcceleration::newton &&
+      !s.key_lines.contains("solver.acceleration")) {
+    s.solver.acceleration = SolverAcceleration::none;
+  }
+}
+
 }  // namespace compacta

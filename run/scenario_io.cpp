@@ -86,6 +86,7 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& file_na
   if (!issues.empty()) throw ScenarioError(std::move(issues));
   // Spheres need a finer step than disks (run/constants.hpp): the default follows the dimension.
   if (s.dimension == 3 && !s.key_lines.contains("solver.time_step")) s.time_step = kTimeStep3D;
+  apply_3d_solver_default(s);
   s.source_dir = std::filesystem::path(file_name).parent_path().string();
   s.source_file = file_name;
   auto more = check_scenario(s, file_name);

@@ -361,6 +361,11 @@ std::vector<ScenarioKey> make_keys() {
       "solver.newton_regularisation", "1", newton_reg.help,
       [](Scenario& s) -> double& { return s.solver.newton_regularisation; }, newton_reg.lo,
       newton_reg.hi));
+  const auto newton_damped = field_text(solver_fields, "newton_damped_regularisation");
+  k.push_back(real(
+      "solver.newton_damped_regularisation", "1", newton_damped.help,
+      [](Scenario& s) -> double& { return s.solver.newton_damped_regularisation; },
+      newton_damped.lo, newton_damped.hi));
   k.push_back(boolean("solver.law_residual", field_text(solver_fields, "law_residual").help,
                       [](Scenario& s) -> bool& { return s.solver.law_residual; }));
   const auto strip_rows = field_text(solver_fields, "strip_rows");

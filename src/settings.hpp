@@ -86,6 +86,9 @@ struct SolverSettings {
   int anderson_depth = 5;               // sweeps mixed by Anderson acceleration [1]
   int newton_interval = 8;              // newton: sweeps between two corrections [1]
   double newton_regularisation = 1e-6;  // newton: δ of (W_AA + δ diag W_AA) (M11d) [1]
+  // newton: δ of the damped factorization tried when a step with newton_regularisation raises
+  // the energy (M11d); 0: no damped step [1]
+  double newton_damped_regularisation = 1e-2;
   int tresca_sweeps = 50;  // tresca, mprgp: cap on the sweeps (products) of one frozen problem [1]
   // Compute the contact-law residual at the end of every solve (SolveStats::law_residual_*):
   // one extra pass over the rows.

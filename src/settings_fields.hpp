@@ -188,7 +188,8 @@ inline constexpr auto solver_fields = std::make_tuple(
         "acceleration", &SolverSettings::acceleration, "-",
         "acceleration of the sweeps: none, anderson, tresca, mprgp or newton (the same "
         "solutions)",
-        0, 0, "solver.acceleration"},
+        0, 0, "solver.acceleration", "", SolverAcceleration::newton,
+        "fastest converged (docs/performance.md); 3D runs get none"},
     SettingsField<SolverSettings, int>{"anderson_depth", &SolverSettings::anderson_depth, "1",
                                        "sweeps mixed by Anderson acceleration", 1, 64,
                                        "solver.anderson_depth"},
@@ -204,6 +205,11 @@ inline constexpr auto solver_fields = std::make_tuple(
         "newton_regularisation", &SolverSettings::newton_regularisation, "1",
         "newton: relative diagonal added to the normal Delassus matrix before its factorization",
         0.0, 1.0, "solver.newton_regularisation"},
+    SettingsField<SolverSettings, double>{
+        "newton_damped_regularisation", &SolverSettings::newton_damped_regularisation, "1",
+        "newton: relative diagonal of the damped factorization, tried when a Newton step "
+        "raises the energy (0: none)",
+        0.0, 1.0, "solver.newton_damped_regularisation"},
     SettingsField<SolverSettings, bool>{
         "law_residual", &SolverSettings::law_residual, "-",
         "compute the contact-law residual at the end of every solve (one extra pass)", 0, 0,

@@ -12,11 +12,11 @@ namespace compacta {
 struct NormalNewton::Factor {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
   Eigen::SparseMatrix<double> matrix;
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::VectorXd rhs, solution;
+  bool built = false, definite = false;
 };
 
-NormalNewton::NormalNewton() : factor_(std::make_unique<Factor>()) {}
+NormalNewton::NormalNewton()
+    : factor_(std::make_unique<Factor>()), damped_(std::make_unique<Factor>()) {}
 NormalNewton::~NormalNewton() = default;
 
 void NormalNewton::begin() {
@@ -29,16 +29,24 @@ bool active_row(const SolverRow& r, std::uint8_t state) {
   return (state & kClosed) && r.pn + r.cohesion_impulse > 0.0;
 }
 
-// ∂/∂P_n of the normal problem's energy at row r: its normal velocity minus the target.
-double normal_gradient(const SolverRow& r, std::span<const BodyVelocity> velocity) {
-  return dot(velocity[r.j].v - velocity[r.i].v, r.n) - r.target / r.inv_wnn;
+// ∂E/∂(P_n, P_t, P_r) at row r of the energy E = ½PᵀWP + qᵀP of the contact problem (the
+// kinetic energy of the end-of-step velocities, less the work against the gap targets): the
+// row's normal velocity minus its target, its sliding velocity and its rolling velocity.
+struct RowGradient {
+  double n, t, r;
+};
+RowGradient gradient(const SolverRow& r, std::span<const BodyVelocity> velocity,
+                     std::span<const BodyMass> mass) {
+  const BodyVelocity& bi = velocity[r.i];
+  const BodyVelocity& bj = velocity[r.j];
+  const Vec2 dv = bj.v - bi.v;
+  return {dot(dv, r.n) - r.target / r.inv_wnn,
+          dot(dv, perp(r.n)) - mass[r.j].radius * bj.w - mass[r.i].radius * bi.w, bj.w - bi.w};
 }
 
 }  // namespace
 
-bool NormalNewton::factor(std::span<const SolverRow> rows, std::span<const BodyMass> mass,
-                          double regularisation) {
-  const auto n = static_cast<std::int64_t>(active_.size());
+void NormalNewton::assemble(std::span<const SolverRow> rows, std::span<const BodyMass> mass) {
   body_rows_.clear();
   for (std::uint32_t k = 0; k < active_.size(); ++k) {
     const SolverRow& r = rows[active_[k]];
@@ -50,8 +58,7 @@ bool NormalNewton::factor(std::span<const SolverRow> rows, std::span<const BodyM
   std::sort(body_rows_.begin(), body_rows_.end(), [](const BodyRow& a, const BodyRow& b) {
     return a.body != b.body ? a.body < b.body : a.unknown < b.unknown;
   });
-  auto& f = *factor_;
-  f.triplets.clear();
+  triplets_.clear();
   for (std::size_t s = 0; s < body_rows_.size();) {
     std::size_t e = s;
     while (e < body_rows_.size() && body_rows_[e].body == body_rows_[s].body) ++e;
@@ -63,51 +70,42 @@ bool NormalNewton::factor(std::span<const SolverRow> rows, std::span<const BodyM
           const double w = body_rows_[a].sign * body_rows_[c].sign *
                            dot(na, rows[active_[body_rows_[c].unknown]].n);
           // Lower triangle: row ≥ column (unknowns are ascending within a body's run).
-          f.triplets.emplace_back(body_rows_[a].unknown, body_rows_[c].unknown, w);
+          triplets_.push_back({body_rows_[a].unknown, body_rows_[c].unknown, w});
         }
       }
     }
     s = e;
   }
-  for (std::uint32_t k = 0; k < active_.size(); ++k) {
-    f.triplets.emplace_back(k, k, regularisation / rows[active_[k]].inv_wnn);
-  }
-  f.matrix.resize(n, n);
-  f.matrix.setFromTriplets(f.triplets.begin(), f.triplets.end());
-  f.ldlt.compute(f.matrix);
-  return f.ldlt.info() == Eigen::Success;
 }
 
-void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8_t> states,
-                           std::span<BodyVelocity> velocity, std::span<const BodyMass> mass,
-                           double regularisation, NewtonStats& stats) {
-  if (!factored_) {
-    active_.clear();
-    for (std::uint32_t p = 0; p < rows.size(); ++p) {
-      if (active_row(rows[p], states[p])) active_.push_back(p);
-    }
-    if (active_.empty()) return;
-    ++stats.factorizations;
-    factored_ = true;
-    if (!factor(rows, mass, regularisation)) {
-      active_.clear();  // not definite: no corrections in this solve
-      return;
-    }
+bool NormalNewton::factor(Factor& f, std::span<const SolverRow> rows, double regularisation) {
+  const auto n = static_cast<std::int64_t>(active_.size());
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(triplets_.size() + active_.size());
+  for (const Entry& e : triplets_) t.emplace_back(e.row, e.column, e.value);
+  for (std::uint32_t k = 0; k < active_.size(); ++k) {
+    t.emplace_back(k, k, regularisation / rows[active_[k]].inv_wnn);
   }
+  f.matrix.resize(n, n);
+  f.matrix.setFromTriplets(t.begin(), t.end());
+  f.ldlt.compute(f.matrix);
+  f.built = true;
+  f.definite = f.ldlt.info() == Eigen::Success;
+  return f.definite;
+}
+
+bool NormalNewton::try_step(Factor& f, std::span<SolverRow> rows,
+                            std::span<const std::uint8_t> states, std::span<BodyVelocity> velocity,
+                            std::span<const BodyMass> mass, bool whole_energy) {
   const std::size_t n = active_.size();
-  if (n == 0) return;
-  // Rows that left the active set since the factorization keep their impulse (zero gradient).
-  auto& f = *factor_;
-  f.rhs.resize(static_cast<std::int64_t>(n));
-  gradient_.resize(n);
+  Eigen::VectorXd rhs(static_cast<std::int64_t>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t p = active_[k];
-    gradient_[k] = active_row(rows[p], states[p]) ? normal_gradient(rows[p], velocity) : 0.0;
-    f.rhs[static_cast<std::int64_t>(k)] = -gradient_[k];
+    // Rows that left the active set since the factorization keep their impulse (zero rhs).
+    rhs[static_cast<std::int64_t>(k)] = active_row(rows[p], states[p]) ? -gradient_[3 * k] : 0.0;
   }
-  f.solution = f.ldlt.solve(f.rhs);
+  const Eigen::VectorXd step = f.ldlt.solve(rhs);
   // Apply the projected step, keeping the old impulses to undo it.
-  saved_.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
     SolverRow& r = rows[active_[k]];
     const std::uint8_t state = states[active_[k]];
@@ -115,8 +113,7 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     saved_[3 * k + 1] = r.pt;
     saved_[3 * k + 2] = r.pr;
     if (!active_row(r, state)) continue;
-    const double pn =
-        std::max(r.pn + f.solution[static_cast<std::int64_t>(k)], -r.cohesion_impulse);
+    const double pn = std::max(r.pn + step[static_cast<std::int64_t>(k)], -r.cohesion_impulse);
     const double phat = pn + r.cohesion_impulse;
     const double bt = r.mu * phat, br = rolling_bound(r, phat);
     const double pt = std::clamp((state & kSliding) ? std::copysign(bt, r.pt) : r.pt, -bt, bt);
@@ -127,18 +124,20 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     r.pt = pt;
     r.pr = pr;
   }
-  // The energy change along the step, exact for the quadratic normal problem: the mean of the
-  // gradients before and after, times the step.
+  // The change of E along the step, exact for the quadratic E: the mean of the gradients before
+  // and after, times the step, over all three impulses (the projection moves the tangential and
+  // rolling impulses of the sliding, rolling and clamped rows too).
   double change = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const SolverRow& r = rows[active_[k]];
-    const double dp = r.pn - saved_[3 * k];
-    if (dp != 0.0) change += dp * 0.5 * (gradient_[k] + normal_gradient(r, velocity));
+    const RowGradient g = gradient(r, velocity, mass);
+    change += (r.pn - saved_[3 * k]) * 0.5 * (gradient_[3 * k] + g.n);
+    if (whole_energy) {
+      change += (r.pt - saved_[3 * k + 1]) * 0.5 * (gradient_[3 * k + 1] + g.t) +
+                (r.pr - saved_[3 * k + 2]) * 0.5 * (gradient_[3 * k + 2] + g.r);
+    }
   }
-  if (change <= 0.0) {
-    ++stats.corrections;
-    return;
-  }
+  if (change <= 0.0) return true;
   for (std::size_t k = n; k-- > 0;) {
     SolverRow& r = rows[active_[k]];
     apply_impulse<true>(r, velocity[r.i], velocity[r.j], mass[r.i], mass[r.j], saved_[3 * k] - r.pn,
@@ -146,6 +145,53 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     r.pn = saved_[3 * k];
     r.pt = saved_[3 * k + 1];
     r.pr = saved_[3 * k + 2];
+  }
+  return false;
+}
+
+void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8_t> states,
+                           std::span<BodyVelocity> velocity, std::span<const BodyMass> mass,
+                           double regularisation, double damped_regularisation,
+                           NewtonStats& stats) {
+  if (!factored_) {
+    factored_ = true;
+    active_.clear();
+    for (std::uint32_t p = 0; p < rows.size(); ++p) {
+      if (active_row(rows[p], states[p])) active_.push_back(p);
+    }
+    damped_->built = false;
+    if (active_.empty()) return;
+    assemble(rows, mass);
+    ++stats.factorizations;
+    if (!factor(*factor_, rows, regularisation)) {
+      active_.clear();  // not definite: no corrections in this solve
+      return;
+    }
+  }
+  const std::size_t n = active_.size();
+  if (n == 0) return;
+  gradient_.resize(3 * n);
+  saved_.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const RowGradient g = gradient(rows[active_[k]], velocity, mass);
+    gradient_[3 * k] = g.n;
+    gradient_[3 * k + 1] = g.t;
+    gradient_[3 * k + 2] = g.r;
+  }
+  if (try_step(*factor_, rows, states, velocity, mass, false)) {
+    ++stats.corrections;
+    return;
+  }
+  // Undone: the system is too near singular for this gradient (near self-stress states of a
+  // jammed packing take most of the step and the projection spoils it). The damped system
+  // (larger δ), factored at the first need in this solve, gives a shorter, safer step.
+  if (damped_regularisation <= regularisation) return;
+  if (!damped_->built) {
+    ++stats.factorizations;
+    factor(*damped_, rows, damped_regularisation);
+  }
+  if (damped_->definite && try_step(*damped_, rows, states, velocity, mass, true)) {
+    ++stats.corrections;
   }
 }
 

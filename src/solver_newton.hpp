@@ -11,8 +11,12 @@
 // definite where the packing is hyperstatic. The step is projected on each row's bounds
 // (P_n ≥ −F_c Δt; a sliding or rolling row stays at its bound, which follows P̂_n) and applied to
 // the bodies, and it is kept only if it lowers the energy ½PᵀWP + qᵀP of the normal problem:
-// otherwise it is undone. Velocities and impulses stay consistent, so the fixed points of the
-// sweep are unchanged; the stopping rule (M11) is tested on the plain sweeps only.
+// otherwise it is undone, and the same step is tried with a damped factorization, δ_d
+// (`newton_damped_regularisation`, 10⁻²: in a jammed packing the near self-stress states of
+// W_AA take most of the small-δ step and the projection spoils it), factored at the first such
+// need in the solve and kept on the same test. Velocities and impulses stay consistent, so the
+// fixed points of the sweep are unchanged; the stopping rule (M11) is tested on the plain sweeps
+// only.
 #pragma once
 
 #include <cstdint>
@@ -42,17 +46,28 @@ class NormalNewton {
   // One correction of the rows' normal impulses (rows and states in the sweep's order).
   void correct(std::span<SolverRow> rows, std::span<const std::uint8_t> states,
                std::span<BodyVelocity> velocity, std::span<const BodyMass> mass,
-               double regularisation, NewtonStats& stats);
+               double regularisation, double damped_regularisation, NewtonStats& stats);
 
  private:
-  struct Factor;  // the sparse LDLᵀ (Eigen), kept out of this header
-  bool factor(std::span<const SolverRow> rows, std::span<const BodyMass> mass,
-              double regularisation);
+  struct Factor;  // a sparse LDLᵀ (Eigen), kept out of this header
+  // The lower triangle of W_AA of the active rows (without the regularisation).
+  void assemble(std::span<const SolverRow> rows, std::span<const BodyMass> mass);
+  bool factor(Factor& f, std::span<const SolverRow> rows, double regularisation);
+  // One projected step with factor f from the gradient in gradient_; kept if it lowers the
+  // energy (true), else undone (false).
+  bool try_step(Factor& f, std::span<SolverRow> rows, std::span<const std::uint8_t> states,
+                std::span<BodyVelocity> velocity, std::span<const BodyMass> mass,
+                bool whole_energy);
 
-  std::unique_ptr<Factor> factor_;
+  std::unique_ptr<Factor> factor_, damped_;
   bool factored_ = false;
   std::vector<std::uint32_t> active_;  // the rows of the factored system
-  std::vector<double> gradient_, step_, saved_;
+  struct Entry {
+    std::uint32_t row, column;
+    double value;
+  };
+  std::vector<Entry> triplets_;
+  std::vector<double> gradient_, saved_;
   struct BodyRow {
     std::uint32_t body, unknown;
     double sign;  // +1: the row's impulse acts along n on the body (body j), −1: body i

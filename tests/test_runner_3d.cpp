@@ -116,6 +116,23 @@ TEST(Runner3D, WhatThreeDoesNotDoYetIsRefusedBeforeAFolderIsMade) {
   refused(narrow, "narrow");
 }
 
+// A 3D scenario built in code holds the 2D default acceleration (newton) without naming it: the
+// run takes none and records it; one that names newton is refused.
+TEST(Runner3D, AnUnnamedNewtonDefaultRunsAsNoneAndANamedOneIsRefused) {
+  const fs::path dir = testing_support::fresh_test_dir("runner3d_", "default_acceleration");
+  Scenario s = small_3d();
+  s.solver.acceleration = SolverAcceleration::newton;
+  ASSERT_FALSE(s.key_lines.contains("solver.acceleration"));
+  RunOptions o = quiet_into(dir);
+  o.abort_after_steps = 3;
+  ASSERT_EQ(run_scenario(s, o), kRunAborted);
+  EXPECT_NE(read_file(dir / "scenario.toml").find("acceleration = \"none\""), std::string::npos);
+  const fs::path named = testing_support::fresh_test_dir("runner3d_", "named_newton");
+  EXPECT_EQ(run_scenario(small_3d("[solver]\nacceleration = \"newton\"\n"), quiet_into(named)),
+            kRunBadInput);
+  EXPECT_FALSE(fs::exists(named));
+}
+
 TEST(Runner3D, AThreeDRunFolderCannotResume) {
   const fs::path dir = testing_support::fresh_test_dir("runner3d_", "resume");
   Scenario s = small_3d();

@@ -83,6 +83,20 @@ TEST(Scenario, SpheresDefaultToAQuarterOfTheDiskTimeStep) {
   EXPECT_EQ(parse_scenario(write_scenario(spheres), "r.toml").time_step, kTimeStep3D);
 }
 
+TEST(Scenario, TheNewtonDefaultIsForDisksAndSpheresGetNoneUnlessTheyNameOne) {
+  // The Newton correction (docs/physics.md M11d) is 2D only: it is the scenario default for disks,
+  // an unset acceleration of a 3D scenario is none, a named one is kept (and refused by the run).
+  EXPECT_EQ(parse_scenario("seed = 1\n", "2d.toml").solver.acceleration,
+            SolverAcceleration::newton);
+  EXPECT_EQ(parse_scenario("dimension = 3\n", "3d.toml").solver.acceleration,
+            SolverAcceleration::none);
+  EXPECT_EQ(parse_scenario("dimension = 3\n[solver]\nacceleration = \"newton\"\n", "a.toml")
+                .solver.acceleration,
+            SolverAcceleration::newton);
+  EXPECT_EQ(Scenario{}.solver.acceleration, SolverAcceleration::newton);
+  EXPECT_EQ(SolverSettings{}.acceleration, SolverAcceleration::none);  // a bare World's default
+}
+
 TEST(Scenario, ResolvedScenarioReadsBackToTheSameSettings) {
   Scenario s;
   s.seed = 42;

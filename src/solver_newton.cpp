@@ -21,6 +21,8 @@ NormalNewton::~NormalNewton() = default;
 
 void NormalNewton::begin() {
   factored_ = false;
+  prefer_damped_ = false;
+  failures_ = 0;
 }
 
 namespace {
@@ -169,7 +171,9 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     }
   }
   const std::size_t n = active_.size();
-  if (n == 0) return;
+  // A solve whose corrections keep being undone stops trying (each costs two solves and two
+  // passes over the rows); one whose damped steps are kept goes on with them alone.
+  if (n == 0 || failures_ >= kMaxFailedCorrections) return;
   gradient_.resize(3 * n);
   saved_.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -178,21 +182,28 @@ void NormalNewton::correct(std::span<SolverRow> rows, std::span<const std::uint8
     gradient_[3 * k + 1] = g.t;
     gradient_[3 * k + 2] = g.r;
   }
-  if (try_step(*factor_, rows, states, velocity, mass, false)) {
+  if (!prefer_damped_ && try_step(*factor_, rows, states, velocity, mass, false)) {
     ++stats.corrections;
+    failures_ = 0;
     return;
   }
   // Undone: the system is too near singular for this gradient (near self-stress states of a
   // jammed packing take most of the step and the projection spoils it). The damped system
-  // (larger δ), factored at the first need in this solve, gives a shorter, safer step.
-  if (damped_regularisation <= regularisation) return;
-  if (!damped_->built) {
-    ++stats.factorizations;
-    factor(*damped_, rows, damped_regularisation);
+  // (larger δ), factored at the first need in this solve, gives a shorter, safer step, kept only
+  // if it lowers the whole energy (the projection moves P_t and P_r of many rows).
+  if (damped_regularisation > regularisation) {
+    if (!damped_->built) {
+      ++stats.factorizations;
+      factor(*damped_, rows, damped_regularisation);
+    }
+    if (damped_->definite && try_step(*damped_, rows, states, velocity, mass, true)) {
+      ++stats.corrections;
+      prefer_damped_ = true;
+      failures_ = 0;
+      return;
+    }
   }
-  if (damped_->definite && try_step(*damped_, rows, states, velocity, mass, true)) {
-    ++stats.corrections;
-  }
+  ++failures_;
 }
 
 }  // namespace compacta

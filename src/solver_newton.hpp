@@ -14,7 +14,9 @@
 // otherwise it is undone, and the same step is tried with a damped factorization, δ_d
 // (`newton_damped_regularisation`, 10⁻²: in a jammed packing the near self-stress states of
 // W_AA take most of the small-δ step and the projection spoils it), factored at the first such
-// need in the solve and kept on the same test. Velocities and impulses stay consistent, so the
+// need in the solve and kept if it lowers the whole energy (all three impulses); once one is
+// kept the solve goes on with damped steps alone, and after three corrections undone in a row
+// it takes no more. Velocities and impulses stay consistent, so the
 // fixed points of the sweep are unchanged; the stopping rule (M11) is tested on the plain sweeps
 // only.
 #pragma once
@@ -61,7 +63,10 @@ class NormalNewton {
 
   std::unique_ptr<Factor> factor_, damped_;
   bool factored_ = false;
-  std::vector<std::uint32_t> active_;  // the rows of the factored system
+  bool prefer_damped_ = false;  // a damped step was kept in this solve: no more small-δ steps
+  int failures_ = 0;            // corrections undone in a row in this solve
+  static constexpr int kMaxFailedCorrections = 3;  // then no more corrections in this solve
+  std::vector<std::uint32_t> active_;              // the rows of the factored system
   struct Entry {
     std::uint32_t row, column;
     double value;

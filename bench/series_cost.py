@@ -8,7 +8,10 @@ Each run is timed with /usr/bin/time (user + system CPU seconds).
         [--baseline PATH]
 
 --baseline PATH adds a third column: the "before" numerics run by another compacta executable
-(an older build, e.g. of the commit an issue was filed against), into OUT/baseline.
+(an older build, e.g. of the commit an issue was filed against), into OUT/baseline; the keys an
+old build does not know (particles.rolling_law, solver.acceleration) are left out there, so it
+runs its only law, load: pass --rolling-law load to run the same law in all three columns.
+"before" runs plain Gauss-Seidel (solver.acceleration = "none"), as the code of 2026-12-16.
 """
 import argparse
 import json
@@ -26,8 +29,9 @@ from compacta_analysis.studies import common  # noqa: E402
 BEFORE = {"tolerance": 1e-4, "dt0": 5e-3}
 
 
-def series(seed: int, before: bool):
-    """(id, scenario) of the series."""
+def series(seed: int, before: bool, law=None):
+    """(id, scenario) of the series (law: particles.rolling_law of the shocks, None: the
+    studies')."""
     count, aspect, mass = 242, 1.0, 0.1
     packing = common.ballistic(count, aspect, seed, mass)
     tmax = 40.0 * common.deposit_height(count, aspect)
@@ -35,6 +39,8 @@ def series(seed: int, before: bool):
     for k in range(8):
         sigma = 10 ** (-1.5 + k * 3.5 / 7)
         sc = common.shock(packing, sigma, tmax)
+        if law:
+            sc = scenario_toml.merge(sc, {"particles": {"rolling_law": law}})
         if before:
             sc = scenario_toml.merge(sc, {"solver": {
                 "tolerance": BEFORE["tolerance"],
@@ -48,7 +54,19 @@ def series(seed: int, before: bool):
         lim = scenario_toml.merge(lim, {"solver": {"tolerance": BEFORE["tolerance"],
                                                    "time_step": BEFORE["dt0"]}})
     out += [("vmin", vm), ("limit", lim)]
+    if before:
+        out = [(rid, scenario_toml.merge(sc, {"solver": {"acceleration": "none"}}))
+               for rid, sc in out]
     return out
+
+
+def for_old_build(sc):
+    """The scenario without the keys an old build does not know."""
+    sc = {k: dict(v) if isinstance(v, dict) else v for k, v in sc.items()}
+    for section, key in (("particles", "rolling_law"), ("solver", "acceleration")):
+        if isinstance(sc.get(section), dict):
+            sc[section].pop(key, None)
+    return sc
 
 
 def main():
@@ -56,6 +74,8 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--only", choices=["now", "before"])
+    ap.add_argument("--rolling-law", choices=["load", "neck"],
+                    help="particles.rolling_law of the shocks (default: the studies')")
     ap.add_argument("--baseline", help="another compacta executable for the before numerics")
     a = ap.parse_args()
     out = Path(a.out)
@@ -65,7 +85,9 @@ def main():
         labels.append("baseline")
     for label in labels:
         exe = Path(a.baseline).resolve() if label == "baseline" else runs.find_compacta()
-        for rid, sc in series(a.seed, label != "now"):
+        for rid, sc in series(a.seed, label != "now", a.rolling_law):
+            if label == "baseline":
+                sc = for_old_build(sc)
             d = out / label / rid
             d.mkdir(parents=True, exist_ok=True)
             summary = d / "run" / "summary.json"

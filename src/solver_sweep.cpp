@@ -121,8 +121,7 @@ SolveStats iterate_newton(Sweep& sweep, SolverContext& ctx) {
     if (tested_sweep(sweep, ctx, stats, negligible, sums)) break;
     if (stats.sweeps % s.newton_interval != 0 || stats.sweeps >= s.max_sweeps) continue;
     newton.correct(sweep.rows(), sweep.states(), ctx.velocity, ctx.mass, s.newton_regularisation,
-                   s.newton_damped_regularisation,
-                   ns);
+                   s.newton_damped_regularisation, ns);
   }
   stats.accelerated = ns.corrections;
   stats.restarts = ns.factorizations;

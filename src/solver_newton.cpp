@@ -13,6 +13,9 @@ struct NormalNewton::Factor {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
   Eigen::SparseMatrix<double> matrix;
   bool built = false, definite = false;
+  // Scratch kept between steps (no allocation once warm): the triplets, the rhs and the step.
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd rhs, step;
 };
 
 NormalNewton::NormalNewton()
@@ -82,14 +85,13 @@ void NormalNewton::assemble(std::span<const SolverRow> rows, std::span<const Bod
 
 bool NormalNewton::factor(Factor& f, std::span<const SolverRow> rows, double regularisation) {
   const auto n = static_cast<std::int64_t>(active_.size());
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(triplets_.size() + active_.size());
-  for (const Entry& e : triplets_) t.emplace_back(e.row, e.column, e.value);
+  f.triplets.clear();
+  for (const Entry& e : triplets_) f.triplets.emplace_back(e.row, e.column, e.value);
   for (std::uint32_t k = 0; k < active_.size(); ++k) {
-    t.emplace_back(k, k, regularisation / rows[active_[k]].inv_wnn);
+    f.triplets.emplace_back(k, k, regularisation / rows[active_[k]].inv_wnn);
   }
   f.matrix.resize(n, n);
-  f.matrix.setFromTriplets(t.begin(), t.end());
+  f.matrix.setFromTriplets(f.triplets.begin(), f.triplets.end());
   f.ldlt.compute(f.matrix);
   f.built = true;
   f.definite = f.ldlt.info() == Eigen::Success;
@@ -100,13 +102,14 @@ bool NormalNewton::try_step(Factor& f, std::span<SolverRow> rows,
                             std::span<const std::uint8_t> states, std::span<BodyVelocity> velocity,
                             std::span<const BodyMass> mass, bool whole_energy) {
   const std::size_t n = active_.size();
-  Eigen::VectorXd rhs(static_cast<std::int64_t>(n));
+  f.rhs.resize(static_cast<std::int64_t>(n));
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t p = active_[k];
     // Rows that left the active set since the factorization keep their impulse (zero rhs).
-    rhs[static_cast<std::int64_t>(k)] = active_row(rows[p], states[p]) ? -gradient_[3 * k] : 0.0;
+    f.rhs[static_cast<std::int64_t>(k)] = active_row(rows[p], states[p]) ? -gradient_[3 * k] : 0.0;
   }
-  const Eigen::VectorXd step = f.ldlt.solve(rhs);
+  f.step = f.ldlt.solve(f.rhs);
+  const Eigen::VectorXd& step = f.step;
   // Apply the projected step, keeping the old impulses to undo it.
   for (std::size_t k = 0; k < n; ++k) {
     SolverRow& r = rows[active_[k]];

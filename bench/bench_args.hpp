@@ -1,12 +1,15 @@
 // Command-line parsing shared by the benchmark programs: `--key value` pairs, nothing else.
 #pragma once
 
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
 #include "settings.hpp"
+#include "settings_fields.hpp"
 #include "shock_scene.hpp"
 
 namespace compacta::bench {
@@ -35,55 +38,27 @@ class Args {
     const char* v = find(key);
     return v ? std::atoi(v) : fallback;
   }
-  SolverMethod method(SolverMethod fallback) const {
-    const char* v = find("--method");
+  // An enum flag by its settings name (settings_fields.hpp EnumNames): --key name.
+  template <class E>
+  E choice(const char* key, E fallback) const {
+    const char* v = find(key);
     if (!v) return fallback;
-    if (!std::strcmp(v, "sequential")) return SolverMethod::sequential;
-    if (!std::strcmp(v, "strips")) return SolverMethod::strips;
-    throw std::invalid_argument(std::string("unknown --method ") + v);
+    const auto& names = EnumNames<E>::names;
+    for (std::size_t i = 0; i < std::size(names); ++i) {
+      if (!std::strcmp(v, names[i])) return static_cast<E>(i);
+    }
+    throw std::invalid_argument(std::string("unknown ") + key + " " + v);
   }
-  SweepOrder order(SweepOrder fallback) const {
-    const char* v = find("--order");
-    if (!v) return fallback;
-    if (!std::strcmp(v, "random_each_sweep")) return SweepOrder::random_each_sweep;
-    if (!std::strcmp(v, "random_each_step")) return SweepOrder::random_each_step;
-    if (!std::strcmp(v, "fixed")) return SweepOrder::fixed;
-    if (!std::strcmp(v, "symmetric_y")) return SweepOrder::symmetric_y;
-    throw std::invalid_argument(std::string("unknown --order ") + v);
-  }
+  SolverMethod method(SolverMethod fallback) const { return choice("--method", fallback); }
+  SweepOrder order(SweepOrder fallback) const { return choice("--order", fallback); }
   SolverAcceleration acceleration(SolverAcceleration fallback) const {
-    const char* v = find("--acceleration");
-    if (!v) return fallback;
-    if (!std::strcmp(v, "none")) return SolverAcceleration::none;
-    if (!std::strcmp(v, "anderson")) return SolverAcceleration::anderson;
-    if (!std::strcmp(v, "tresca")) return SolverAcceleration::tresca;
-    if (!std::strcmp(v, "mprgp")) return SolverAcceleration::mprgp;
-    if (!std::strcmp(v, "newton")) return SolverAcceleration::newton;
-    throw std::invalid_argument(std::string("unknown --acceleration ") + v);
+    return choice("--acceleration", fallback);
   }
 
  private:
   int argc_;
   char** argv_;
 };
-
-inline const char* method_name(SolverMethod m) {
-  return m == SolverMethod::strips ? "strips" : "sequential";
-}
-
-inline const char* order_name(SweepOrder o) {
-  switch (o) {
-    case SweepOrder::random_each_sweep:
-      return "random_each_sweep";
-    case SweepOrder::random_each_step:
-      return "random_each_step";
-    case SweepOrder::fixed:
-      return "fixed";
-    case SweepOrder::symmetric_y:
-      return "symmetric_y";
-  }
-  return "?";
-}
 
 // The scene flags every shock benchmark takes, each defaulting to what `bs` holds:
 // --sigma σ̃, --count N, --period L_x, --mu μ, --mu-r μ_r, --rolling-law load|neck.
@@ -93,11 +68,7 @@ inline void read_shock_scene(const Args& args, ShockBenchSettings& bs) {
   bs.period_x = args.real("--period", bs.period_x);
   bs.friction = args.real("--mu", bs.friction);
   bs.rolling_friction = args.real("--mu-r", bs.rolling_friction);
-  if (const char* v = args.find("--rolling-law")) {
-    const std::string law = v;
-    if (law != "load" && law != "neck") throw std::invalid_argument("unknown --rolling-law " + law);
-    bs.rolling_law = law == "neck" ? RollingLaw::neck : RollingLaw::load;
-  }
+  bs.rolling_law = args.choice("--rolling-law", bs.rolling_law);
 }
 
 }  // namespace compacta::bench

@@ -96,7 +96,7 @@ int check(const PileSettings& ps, int steps) {
   std::printf(
       "check=ok N=%d steps=%d method=%s threads=%d steps_with_added_rows=%d "
       "rows_added=%llu\n",
-      ps.count, steps, method_name(ps.method), ps.threads, resolved_steps,
+      ps.count, steps, enum_name(ps.method), ps.threads, resolved_steps,
       static_cast<unsigned long long>(added));
   return 0;
 }
@@ -184,8 +184,8 @@ int main(int argc, char** argv) {
       "resolve_rows_added_per_step=%.2f resolve_sweeps_per_step=%.2f "
       "mean_height_start_timed=%.5f mean_height_end=%.5f rms_speed_end=%.5f "
       "max_rss_kib=%ld rss_kib_end=%ld bytes_per_particle=%.0f\n",
-      ps.count, ps.width, steps, timed, ps.sweeps, method_name(ps.method), ps.threads,
-      order_name(ps.order), rows, closed, 1e3 * step_s, sorted[sorted.size() / 2],
+      ps.count, ps.width, steps, timed, ps.sweeps, enum_name(ps.method), ps.threads,
+      enum_name(ps.order), rows, closed, 1e3 * step_s, sorted[sorted.size() / 2],
       1e3 * cpu_s / timed, 1e3 * solve_s, closed * ps.sweeps / solve_s, rows * ps.sweeps / solve_s,
       closed * ps.sweeps / step_s, 1e6 * step_s / closed, 1e3 * t.integrate / timed,
       1e3 * t.search / timed, 1e3 * t.contacts / timed, 1e3 * t.warm_start / timed, 1e3 * solve_s,

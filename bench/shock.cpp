@@ -96,8 +96,8 @@ int main(int argc, char** argv) {
       "nu_final=%.5f z_final=%.3f sweeps_total=%llu sweeps_mean=%.1f sweeps_median=%d "
       "sweeps_p90=%d sweeps_max=%d steps_at_cap=%llu necks_formed=%llu necks_broken=%llu "
       "max_rss_kib=%ld law_residual_max=%.3g law_residual_mean=%.3g\n",
-      bs.count, bs.stress_tilde, method_name(bs.solver.method), bs.solver.threads,
-      order_name(bs.solver.order), enum_name(bs.solver.acceleration), bs.solver.tolerance,
+      bs.count, bs.stress_tilde, enum_name(bs.solver.method), bs.solver.threads,
+      enum_name(bs.solver.order), enum_name(bs.solver.acceleration), bs.solver.tolerance,
       bs.solver.max_sweeps, at_rest ? 1 : 0, static_cast<unsigned long long>(r.steps), w.time(),
       std::chrono::duration<double>(t1 - t0).count(), nu0, m.nu, m.z,
       static_cast<unsigned long long>(r.sweeps),

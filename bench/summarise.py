@@ -170,22 +170,26 @@ def main():
         l = med(case, "lammps", "wall_s")
         cap = med(case, "compacta", "steps_at_cap")
         sw = med(case, "compacta", "mean_sweeps")
+        steps = med(case, "compacta", "steps")
+        steps = "?" if steps is None else f"{steps:.0f}"
         target("shock compaction to rest faster than LAMMPS (soft)", f"N=1000, sigma~={sig}",
                "process wall s (LAMMPS / compacta)", c, "lammps", l, ratio(l, c), 1.0,
                f"mean sweeps/step {sw}, steps at cap {cap}, nu {med(case, 'compacta', 'nu_final')}"
                f" vs LAMMPS phi {med(case, 'lammps', 'phi')}",
-               f"converging each step to eps = 1e-4 takes {fmt(sw)} Gauss-Seidel sweeps on "
-               "average (a dense frictional packing: the error falls like 1/k); LAMMPS does one "
-               "force evaluation per (smaller) step")
+               f"compacta's default solver (eps = 1e-3, dt = 1e-2, Newton correction) takes "
+               f"{steps} steps of {fmt(sw)} Gauss-Seidel sweeps on "
+               "average to cross the packing and settle (the slow error of the sweeps lies in the "
+               "friction and rolling rows of the jammed block, docs/performance.md); LAMMPS does "
+               "one force evaluation per (smaller) step")
     # Threads.
     one = med("pile_collapse_10000", "compacta", "solver_ms_per_step")
     many = med("pile_collapse_10000_threads", "compacta", "solver_ms_per_step")
     target("parallel sweep >= 1.7x on 2 cores", "pile_collapse_10000",
            "solver ms per step (1 thread / 2 threads)", many, "compacta 1 thread", one,
            ratio(one, many), 1.7, "",
-           "measured on a shared machine: with a load above 2 the process does not get two "
-           "cores (task-clock about equal to wall time at 2 threads); a barrier that sleeps "
-           "waits for a time slice")
+           "a third of the solve is serial (strip build, gather, scatter, residual) and a row "
+           "costs more on 2 threads (boundary bodies shared between the cores' caches); on a "
+           "loaded machine the process does not get two cores (section 'The parallel sweep')")
 
     fields = ["target", "case", "quantity", "compacta", "peer", "peer_value", "ratio", "goal",
               "met", "note"]

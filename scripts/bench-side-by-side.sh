@@ -31,8 +31,9 @@
 #                     pile; SHOCK: both codes' shock compactions)
 #   THREADS=2         threads of the parallel-sweep case
 #   BUILD=dir         compacta build folder (default build/bench)
-#   SHOCK_TOLERANCE, SHOCK_DT, SHOCK_METHOD, SHOCK_ACCELERATION   the shock scenario's solver
-#                     (default: the scenario defaults, sequential, none)
+#   SHOCK_TOLERANCE, SHOCK_DT, SHOCK_MAX_SWEEPS, SHOCK_METHOD, SHOCK_ACCELERATION   the shock
+#                     scenario's solver (default: the scenario defaults; e.g.
+#                     SHOCK_ACCELERATION=none for plain Gauss-Seidel)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
@@ -106,6 +107,14 @@ compacta_pile() {  # CASE REP N STEPS TIMED [extra args]
   local l; l=$(timed "$pile" --count "$n" --steps "$steps" --timed "$timed_steps" "$@")
   record "$case" "compacta" "$rep" "$l"
 }
+solver_keys() {  # the [solver] keys that SHOCK_* set; the others keep their defaults
+  [ -n "${SHOCK_DT:-}" ] && echo "time_step = $SHOCK_DT"
+  [ -n "${SHOCK_TOLERANCE:-}" ] && echo "tolerance = $SHOCK_TOLERANCE"
+  [ -n "${SHOCK_MAX_SWEEPS:-}" ] && echo "max_sweeps = $SHOCK_MAX_SWEEPS"
+  [ -n "${SHOCK_METHOD:-}" ] && echo "method = \"$SHOCK_METHOD\""
+  [ -n "${SHOCK_ACCELERATION:-}" ] && echo "acceleration = \"$SHOCK_ACCELERATION\""
+  return 0
+}
 shock_toml() {  # SIGMA -> a scenario file: the LAMMPS peer's deposit size, shock at sigma~
   cat > "$work/shock$1.toml" <<EOF
 # bench/shock_scene.hpp: 1000 disks, L_x = 40 d, piston 2 % of the particle mass, no gravity
@@ -123,20 +132,14 @@ mass_ratio = 0.02
 [protocol]
 kind = "shock"
 stress = $1
-# Rest criteria scaled with the stress (velocities ~ sqrt(sigma~), energies ~ sigma~): the
-# defaults (1e-4, 1e-8 F_c r) sit inside the step-to-step jitter of a resting packing at
-# sigma~ = 10 and eps = 1e-4 (measured: |v_piston| 0.6e-5...1.6e-4, E_kin/N ~1e-8 at t = 335),
-# so a converged run would go on to max_time.
-rest_velocity = $(/usr/bin/python3 -c "print(1e-4 * max(1.0, $1) ** 0.5)")
-rest_energy = $(/usr/bin/python3 -c "print(1e-8 * max(1.0, $1))")
+# The default rest rule (settled: window means of the piston speed and stress, docs/formats.md);
+# until 2026-12-23 this file scaled rest_velocity and rest_energy with the stress, which the
+# settled rule no longer needs (measured: the same step of rest at sigma~ = 1 and 10).
 [solver]
-# The scenario defaults (eps = 1e-3, dt = 1e-2, docs/performance.md "Converged defaults") unless
-# SHOCK_TOLERANCE / SHOCK_DT say otherwise (the table before 2026-12-16: 1e-4 and 5e-3).
-time_step = ${SHOCK_DT:-1e-2}
-tolerance = ${SHOCK_TOLERANCE:-1e-3}
-max_sweeps = 100000
-method = "${SHOCK_METHOD:-sequential}"
-acceleration = "${SHOCK_ACCELERATION:-none}"
+# compacta's default solver (docs/settings.md: eps = 1e-3, dt = 1e-2, the 1000-sweep cap,
+# sequential sweeps with the Newton correction) unless SHOCK_* say otherwise (the table of
+# 2026-12-16 ran eps = 1e-4, dt = 5e-3, no cap, plain Gauss-Seidel).
+$(solver_keys)
 [output]
 series_interval = 1.0
 profile_interval = 0.0

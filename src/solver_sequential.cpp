@@ -29,7 +29,7 @@ struct SequentialScratch {
   std::vector<double> key;
   std::vector<Packed> rows;
   std::vector<std::uint8_t> states;
-  std::vector<std::uint32_t> order;  // visiting order of the packed rows (random and fixed)
+  std::vector<std::uint32_t> order;  // visiting order of the packed rows (random_each_sweep)
 };
 
 template <class Context>
@@ -47,6 +47,10 @@ class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
     source_.resize(m);
     std::iota(source_.begin(), source_.end(), 0u);
     const SolverSettings& s = ctx.settings;
+    // random_each_step: the step's permutation is drawn on the rows before they are packed, so
+    // that every sweep streams through the packed rows in memory order (the same visits as
+    // visiting the rows in a permuted order, without a cache miss per row on large packings).
+    if (s.order == SweepOrder::random_each_step) ctx.rng.shuffle(std::span(source_));
     if (s.order == SweepOrder::symmetric_y) {
       // Sorted by jittered height, highest first: a forward sweep runs from the piston down.
       key_.resize(m);
@@ -74,7 +78,6 @@ class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
     }
     order_.resize(m);
     std::iota(order_.begin(), order_.end(), 0u);
-    if (s.order == SweepOrder::random_each_step) ctx.rng.shuffle(std::span(order_));
   }
 
   SweepSums sweep(bool sums, double negligible) override {
@@ -103,10 +106,11 @@ class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
         break;
       case SweepOrder::random_each_sweep:
         ctx_.rng.shuffle(std::span(order_));
-        [[fallthrough]];
-      case SweepOrder::random_each_step:
-      case SweepOrder::fixed:
         for (const std::uint32_t p : order_) visit(p);
+        break;
+      case SweepOrder::random_each_step:  // packed in the step's order
+      case SweepOrder::fixed:
+        for (std::uint32_t p = 0; p < m; ++p) visit(p);
         break;
     }
     return out;

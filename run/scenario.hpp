@@ -141,18 +141,13 @@ inline double sigma_of(const Scenario& s, double sigma_tilde) {
   return sigma_tilde * s.particles.cohesion_force / (s.dimension == 3 ? r * r : r);
 }
 
-// The scenario defaults solver.acceleration = newton and solver.order = random_each_step are
-// 2D choices (measured with disks, docs/performance.md): a 3D scenario that holds them without
-// naming them (no such key) gets none and random_each_sweep (docs/settings.md); one that names an
+// The scenario default solver.acceleration (newton) is a 2D method: a 3D scenario that holds it
+// without naming it (no solver.acceleration key) gets none (docs/settings.md); one that names an
 // acceleration other than none is refused by the 3D run.
 inline void apply_3d_solver_default(Scenario& s) {
-  if (s.dimension != 3) return;
-  if (s.solver.acceleration == SolverAcceleration::newton &&
+  if (s.dimension == 3 && s.solver.acceleration == SolverAcceleration::newton &&
       !s.key_lines.contains("solver.acceleration")) {
     s.solver.acceleration = SolverAcceleration::none;
-  }
-  if (s.solver.order == SweepOrder::random_each_step && !s.key_lines.contains("solver.order")) {
-    s.solver.order = SweepOrder::random_each_sweep;
   }
 }
 

@@ -172,11 +172,9 @@ inline constexpr auto solver_fields = std::make_tuple(
                                         "start each step from the last step's impulses of the "
                                         "pairs that persist",
                                         0, 0, "solver.warm_start"},
-    SettingsField<SolverSettings, SweepOrder>{
-        "order", &SolverSettings::order, "-", "order in which a sweep visits the contacts", 0, 0,
-        "solver.order", "", SweepOrder::random_each_step,
-        "fewest sweeps with newton, converged (docs/performance.md); 3D runs get "
-        "random_each_sweep"},
+    SettingsField<SolverSettings, SweepOrder>{"order", &SolverSettings::order, "-",
+                                              "order in which a sweep visits the contacts", 0, 0,
+                                              "solver.order"},
     SettingsField<SolverSettings, std::uint64_t>{
         "seed", &SolverSettings::seed, "1",
         "seed of the sweep order, apart from the packing's (scenario: 0 takes the scenario "

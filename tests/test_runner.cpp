@@ -90,10 +90,7 @@ RunOptions quiet_options(const fs::path& dir) {
 // solid fraction to 10⁻³, with the particles carrying the load to 5 % on the window's mean. (At
 // N = 400 and ε = 10⁻³ the per-step rule never ended the run, docs/formats.md; this small case
 // comes to rest under both.)
-TEST(Runner, SettledRuleEndsAShockWithinAWindowOfTheStrictRuleAtTheSameSolidFraction) {
-  // The settled rule tests back-to-back windows of rest_time (run/rest_rule.cpp): where every
-  // step of the strict rule's last window was quiet, the settled window that starts within it
-  // ends at most one window later (earlier, where the means settle before every step does).
+TEST(Runner, SettledRuleEndsAShockNoLaterThanTheStrictRuleAtTheSameSolidFraction) {
   Scenario s = small_scenario(ProtocolKind::shock);
   s.solver.tolerance = 1e-3;
   s.output.png = false;
@@ -106,7 +103,7 @@ TEST(Runner, SettledRuleEndsAShockWithinAWindowOfTheStrictRuleAtTheSameSolidFrac
   ASSERT_EQ(run_scenario(s, quiet_options(settled_dir)), kRunOk);
   const auto j = read_json(settled_dir / "summary.json");
   EXPECT_EQ(j["status"], "finished");
-  EXPECT_LE(j["time"].get<double>(), js["time"].get<double>() + s.protocol.rest_time);
+  EXPECT_LE(j["time"].get<double>(), js["time"].get<double>());
   EXPECT_NEAR(j["final"]["nu"].get<double>(), js["final"]["nu"].get<double>(), 1e-3);
   EXPECT_NEAR(j["final"]["rest_window"]["piston_balance"].get<double>(), 1.0, 0.05);
 }

@@ -97,21 +97,6 @@ TEST(Scenario, TheNewtonDefaultIsForDisksAndSpheresGetNoneUnlessTheyNameOne) {
   EXPECT_EQ(SolverSettings{}.acceleration, SolverAcceleration::none);  // a bare World's default
 }
 
-TEST(Scenario, TheStepOrderDefaultIsForDisksAndSpheresKeepTheSweepOrderUnlessTheyNameOne) {
-  // One seeded permutation per step is the 2D scenario default (measured with newton,
-  // docs/performance.md); an unset order of a 3D scenario is random_each_sweep, a named one is
-  // kept.
-  EXPECT_EQ(parse_scenario("seed = 1\n", "2d.toml").solver.order, SweepOrder::random_each_step);
-  EXPECT_EQ(parse_scenario("dimension = 3\n", "3d.toml").solver.order,
-            SweepOrder::random_each_sweep);
-  EXPECT_EQ(parse_scenario("dimension = 3\n[solver]\norder = \"random_each_step\"\n", "o.toml")
-                .solver.order,
-            SweepOrder::random_each_step);
-  EXPECT_EQ(parse_scenario("[solver]\norder = \"random_each_sweep\"\n", "p.toml").solver.order,
-            SweepOrder::random_each_sweep);
-  EXPECT_EQ(SolverSettings{}.order, SweepOrder::random_each_sweep);  // a bare World's default
-}
-
 TEST(Scenario, ResolvedScenarioReadsBackToTheSameSettings) {
   Scenario s;
   s.seed = 42;

@@ -298,7 +298,7 @@ TEST(SettingsFields, AnalysisDefaultsAreTheSettingsJson) {
   const nlohmann::json j = nlohmann::json::parse(json);
   EXPECT_EQ(j["constants"]["ballistic_solid_fraction"].get<double>(), kBallisticSolidFraction);
   EXPECT_EQ(j["scenario"]["particles.friction"].get<double>(), Scenario{}.particles.friction);
-  EXPECT_EQ(j["scenario"]["solver.order"].get<std::string>(), "random_each_step");
+  EXPECT_EQ(j["scenario"]["solver.order"].get<std::string>(), "random_each_sweep");
   EXPECT_EQ(j["scenario"].size(), scenario_keys().size());
   std::ifstream in(std::string(COMPACTA_SOURCE_DIR) +
                    "/analysis/compacta_analysis/compacta_defaults.json");

@@ -9,6 +9,7 @@
 //                        [--interval 8] [--regularisation 1e-6] [--damped-regularisation 1e-2]
 //                        [--solver-seed 0]
 //                        [--dt 5e-3] [--max-steps 200000] [--rolling-law load|neck] [--mu-r 0.1]
+//                        [--law-tolerance 0]
 // (defaults: the scenario defaults, acceleration newton; the load rolling law of the LAMMPS peer)
 // Prints one line of key=value pairs.
 #include <sys/resource.h>
@@ -45,12 +46,14 @@ int main(int argc, char** argv) {
   bs.solver.newton_damped_regularisation =
       args.real("--damped-regularisation", bs.solver.newton_damped_regularisation);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
+  bs.solver.law_tolerance = args.real("--law-tolerance", bs.solver.law_tolerance);
   bs.time_step = args.real("--dt", bs.time_step);
   if (const char* r = args.find("--rest-rule")) {
     bs.rest_rule = std::string(r) == "strict" ? RestRule::strict : RestRule::settled;
   }
   const int max_steps = args.integer("--max-steps", 200000);
-  // --series FILE: one row per step: t, piston y and v_y, kinetic energy per disk, sweeps.
+  // --series FILE: one row per step: t, piston y and v_y, kinetic energy per disk, sweeps, the
+  // change of the last sweep (M11), converged (0/1), the law residual (M11b) mean and max.
   const char* series_path = args.find("--series");
   std::FILE* series = series_path ? std::fopen(series_path, "w") : nullptr;
 
@@ -70,10 +73,10 @@ int main(int argc, char** argv) {
     at_rest = rest.at_rest(scene);
     if (series) {
       std::fprintf(
-          series, "%.4f %.6f %.3e %.3e %d\n", w.time(), w.position(scene.box.piston).y,
-          w.velocity(scene.box.piston).y,
+          series, "%.4f %.6f %.3e %.3e %d %.3e %d %.3e %.3e\n", w.time(),
+          w.position(scene.box.piston).y, w.velocity(scene.box.piston).y,
           kinetic_energy(w, scene.box).disks() / static_cast<double>(scene.box.disks.size()),
-          st.sweeps);
+          st.sweeps, st.residual, st.converged ? 1 : 0, st.law_residual_mean, st.law_residual_max);
     }
   }
   law_mean /= static_cast<double>(std::max<std::size_t>(1, sweeps.size()));

@@ -366,6 +366,11 @@ std::vector<ScenarioKey> make_keys() {
       "solver.newton_damped_regularisation", "1", newton_damped.help,
       [](Scenario& s) -> double& { return s.solver.newton_damped_regularisation; },
       newton_damped.lo, newton_damped.hi));
+  const auto law_tolerance = field_text(solver_fields, "law_tolerance");
+  k.push_back(real(
+      "solver.law_tolerance", "1", law_tolerance.help,
+      [](Scenario& s) -> double& { return s.solver.law_tolerance; }, law_tolerance.lo,
+      law_tolerance.hi));
   k.push_back(boolean("solver.law_residual", field_text(solver_fields, "law_residual").help,
                       [](Scenario& s) -> bool& { return s.solver.law_residual; }));
   const auto strip_rows = field_text(solver_fields, "strip_rows");

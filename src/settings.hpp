@@ -76,9 +76,12 @@ enum class SolverAcceleration : std::uint8_t {
 
 struct SolverSettings {
   double tolerance = 1e-6;  // ε: stop when Σ|ΔR|/Σ|R| over a sweep is below it [1]
-  int max_sweeps = 2000;    // cap on sweeps per step; a step that hits it is counted [1]
-  int min_sweeps = 1;       // sweeps done before the stopping rule is tested [1]
-  bool warm_start = true;   // start from the previous step's impulses of persisting pairs
+  // A step that meets ε also needs its contact-law residual (M11b, mean over rows) at or below
+  // this; tested after each sweep that meets ε (one extra pass each); 0: not tested [1].
+  double law_tolerance = 0.0;
+  int max_sweeps = 2000;   // cap on sweeps per step; a step that hits it is counted [1]
+  int min_sweeps = 1;      // sweeps done before the stopping rule is tested [1]
+  bool warm_start = true;  // start from the previous step's impulses of persisting pairs
   SweepOrder order = SweepOrder::random_each_sweep;
   std::uint64_t seed = 1;  // seed of the sweep order, apart from the packing's
   SolverMethod method = SolverMethod::sequential;

@@ -161,6 +161,12 @@ inline constexpr auto solver_fields = std::make_tuple(
         "solver.tolerance", "", 1e-3,
         "gives the ensemble-mean nu of 1e-5 within its error (docs/performance.md, \"Converged "
         "defaults\")"},
+    SettingsField<SolverSettings, double>{
+        "law_tolerance", &SolverSettings::law_tolerance, "1",
+        "a step that meets epsilon also needs its contact-law residual (M11b, mean over rows, "
+        "relative to the mean force) at or below it; tested after each sweep that meets "
+        "epsilon, one extra pass each (0: not tested)",
+        0.0, 1.0, "solver.law_tolerance"},
     SettingsField<SolverSettings, int>{
         "max_sweeps", &SolverSettings::max_sweeps, "1",
         "cap on the sweeps of one step; a step that reaches it is counted", 1, 1e8,

@@ -22,8 +22,23 @@ void freeze_bounds(std::span<const SolverRow> packed, std::vector<FrozenBounds>&
   }
 }
 
+// The second half of the stopping rule: with solver.law_tolerance set, a sweep that meets (M11)
+// converges only if the contact-law residual (M11b) at its velocities is within that tolerance
+// too. The residual computed here is the one the solve reports if it ends on this sweep.
+template <class SweepT, class Context>
+bool law_holds(SolveStats& stats, SweepT& sweep, Context& ctx) {
+  const double tau = ctx.settings.law_tolerance;
+  if (tau <= 0.0) return true;
+  const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+  stats.law_residual_max = r.max;
+  stats.law_residual_mean = r.mean;
+  return r.mean <= tau;
+}
+
 template <class SweepT, class Context>
 void finish(SolveStats& stats, SweepT& sweep, Context& ctx) {
+  // A converged solve under law_tolerance has its residual from its last test.
+  if (stats.converged && ctx.settings.law_tolerance > 0.0) return;
   if (ctx.settings.law_residual) {
     const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
     stats.law_residual_max = r.max;
@@ -48,9 +63,10 @@ SolveStats iterate_plain(SweepT& sweep, Context& ctx) {
     const double scale = sums.scale();
     stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
     negligible = s.tolerance * scale / rows;
-    if (sweep_converged(sums, stats.sweeps, s, [&] {
-          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-        })) {
+    if (sweep_converged(
+            sums, stats.sweeps, s,
+            [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
+        law_holds(stats, sweep, ctx)) {
       stats.converged = true;
       break;
     }
@@ -69,9 +85,11 @@ bool tested_sweep(Sweep& sweep, SolverContext& ctx, SolveStats& stats, double& n
   const double scale = sums.scale();
   stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
   negligible = s.tolerance * scale / static_cast<double>(sweep.rows().size());
-  stats.converged = sweep_converged(sums, stats.sweeps, s, [&] {
-    return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-  });
+  stats.converged =
+      sweep_converged(
+          sums, stats.sweeps, s,
+          [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
+      law_holds(stats, sweep, ctx);
   return stats.converged;
 }
 
@@ -178,9 +196,10 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
       continue;
     }
     inner = 0;
-    if (sweep_converged(sums, stats.sweeps, s, [&] {
-          return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
-        })) {
+    if (sweep_converged(
+            sums, stats.sweeps, s,
+            [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
+        law_holds(stats, sweep, ctx)) {
       stats.converged = true;
       break;
     }

@@ -52,6 +52,7 @@ struct StepStages {
     w.contacts_.gather_near(added, w.bodies_, w.near_);
     SolverSettings near_settings = w.settings_.solver;
     near_settings.law_residual = false;
+    near_settings.law_tolerance = 0.0;  // the full solve after the rounds tests it
     const SolveStats stats = solve_rows(w, w.near_.rows, near_settings);
     w.contacts_.scatter_near(w.near_);
     return stats;

@@ -282,6 +282,56 @@ TEST(ContactLawResidual, BoundsTheForceErrorOfAColumnAtEverySweepCount) {
   EXPECT_LT(last_residual, 1e-3);  // Gauss–Seidel on a 20-disk column converges slowly
 }
 
+// solver.law_tolerance: a step that meets the change rule (M11) at a loose ε ends only once the
+// contact-law residual (M11b) is within the law tolerance too, for every acceleration, and the
+// force error of the column is then that of the law tolerance; without it the change rule stops
+// the same step with a law residual above it.
+TEST(ContactLawResidual, LawToleranceHoldsTheStepUntilTheResidualIsWithinIt) {
+  const int n = 20;
+  const double tau = 1e-4;
+  for (const SolverAcceleration acc :
+       {SolverAcceleration::none, SolverAcceleration::anderson, SolverAcceleration::tresca,
+        SolverAcceleration::mprgp, SolverAcceleration::newton}) {
+    SCOPED_TRACE(static_cast<int>(acc));
+    double law_mean[2] = {0.0, 0.0};
+    double force_error[2] = {0.0, 0.0};
+    for (const int with_law : {0, 1}) {
+      WorldSettings ws;
+      ws.time_step = 1e-2;
+      ws.gravity = {0.0, -kG};
+      ws.particle_material = {.friction = 0.3, .rolling_friction = 0.1};
+      ws.solver.warm_start = false;
+      ws.solver.tolerance = 1e-2;
+      ws.solver.max_sweeps = 100000;
+      ws.solver.order = SweepOrder::random_each_step;
+      ws.solver.acceleration = acc;
+      ws.solver.law_tolerance = with_law ? tau : 0.0;
+      World w(ws);
+      const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
+      std::vector<BodyId> disks;
+      for (int k = 0; k < n; ++k) {
+        disks.push_back(
+            w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
+      }
+      const StepStats st = w.step();
+      ASSERT_TRUE(st.converged);
+      const double weight = w.mass(disks[0]) * kG;
+      double error = 0.0;
+      for (int k = 0; k < n; ++k) {
+        const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
+        const double rn = normal_force(w, below, disks[static_cast<std::size_t>(k)]);
+        error = std::max(error, std::abs(rn - (n - k) * weight) / ((n - k) * weight));
+      }
+      law_mean[with_law] = st.law_residual_mean;
+      force_error[with_law] = error;
+    }
+    EXPECT_GT(law_mean[0], tau);  // the change rule at ε = 10⁻² alone stops short of τ
+    EXPECT_LE(law_mean[1], tau);
+    EXPECT_LT(force_error[1], force_error[0]);
+    EXPECT_LT(force_error[1], 0.05);
+  }
+}
+
 // Same seed, same bits, for any thread count, with the accelerators too.
 TEST(SolverVariants, AcceleratedStripsGiveTheSameBitsForAnyThreadCount) {
   for (const SolverAcceleration acc : {SolverAcceleration::anderson, SolverAcceleration::tresca,

@@ -125,12 +125,12 @@ LawResidual law_residual(std::span<Row> rows, const Velocity* vel, const Mass* m
   return r;
 }
 
-// The one stopping rule (M11): after sweep `sweeps`, converged when the relative change of the
-// impulses over the sweep is below ε — changes below the round-off floor count as none — and no
-// contact changed state by more than the negligible impulse. `floor` is called only when needed.
+// The change half of the stopping rule (M11): the relative change of the impulses over the
+// sweep is below ε; changes below the round-off floor count as none. `floor` is called only
+// when needed. The state half and the law residual are tested by the caller
+// (solver_sweep.cpp, stop_rule).
 template <class Floor>
-bool sweep_converged(const SweepSums& sums, int sweeps, const SolverSettings& s, Floor&& floor) {
-  if (sweeps < s.min_sweeps || sums.state_changed) return false;
+bool change_within(const SweepSums& sums, const SolverSettings& s, Floor&& floor) {
   const double limit = s.tolerance * sums.scale();
   if (sums.change <= limit) return true;
   return sums.change <= limit + 64.0 * std::numeric_limits<double>::epsilon() * floor();

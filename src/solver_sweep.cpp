@@ -22,12 +22,30 @@ void freeze_bounds(std::span<const SolverRow> packed, std::vector<FrozenBounds>&
   }
 }
 
-// The second half of the stopping rule: with solver.law_tolerance set, a sweep that meets (M11)
-// converges only if the contact-law residual (M11b) at its velocities is within that tolerance
-// too. The residual computed here is the one the solve reports if it ends on this sweep.
+// The one stopping rule after a sweep (docs/physics.md, M11 and after M11b): the change of
+// (M11) within ε and no contact changed state — or, with solver.state_law_tolerance set, a state
+// changed but the contact-law residual (M11b) is within that tolerance (tested every 8th
+// sweep) — and, with
+// solver.law_tolerance set, the law residual within it. The residual is computed (one pass) only
+// where a tolerance on it decides.
 template <class SweepT, class Context>
-bool law_holds(SolveStats& stats, SweepT& sweep, Context& ctx) {
-  const double tau = ctx.settings.law_tolerance;
+bool stop_rule(const SweepSums& sums, SolveStats& stats, SweepT& sweep, Context& ctx) {
+  const SolverSettings& s = ctx.settings;
+  if (stats.sweeps < s.min_sweeps) return false;
+  // A sweep that changed a state is tested against state_law_tolerance on every 8th sweep only:
+  // in a packing whose flags jitter it would otherwise add a residual pass to most sweeps.
+  if (sums.state_changed && (s.state_law_tolerance <= 0.0 || stats.sweeps % 8 != 0)) {
+    return false;
+  }
+  if (!change_within(sums, s, [&] {
+        return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
+      })) {
+    return false;
+  }
+  double tau = s.law_tolerance;
+  if (sums.state_changed) {
+    tau = tau > 0.0 ? std::min(tau, s.state_law_tolerance) : s.state_law_tolerance;
+  }
   if (tau <= 0.0) return true;
   const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
   stats.law_residual_max = r.max;
@@ -37,8 +55,6 @@ bool law_holds(SolveStats& stats, SweepT& sweep, Context& ctx) {
 
 template <class SweepT, class Context>
 void finish(SolveStats& stats, SweepT& sweep, Context& ctx) {
-  // A converged solve under law_tolerance has its residual from its last test.
-  if (stats.converged && ctx.settings.law_tolerance > 0.0) return;
   if (ctx.settings.law_residual) {
     const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
     stats.law_residual_max = r.max;
@@ -63,10 +79,7 @@ SolveStats iterate_plain(SweepT& sweep, Context& ctx) {
     const double scale = sums.scale();
     stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
     negligible = s.tolerance * scale / rows;
-    if (sweep_converged(
-            sums, stats.sweeps, s,
-            [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
-        law_holds(stats, sweep, ctx)) {
+    if (stop_rule(sums, stats, sweep, ctx)) {
       stats.converged = true;
       break;
     }
@@ -85,11 +98,7 @@ bool tested_sweep(Sweep& sweep, SolverContext& ctx, SolveStats& stats, double& n
   const double scale = sums.scale();
   stats.residual = scale > 0.0 ? sums.change / scale : 0.0;
   negligible = s.tolerance * scale / static_cast<double>(sweep.rows().size());
-  stats.converged =
-      sweep_converged(
-          sums, stats.sweeps, s,
-          [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
-      law_holds(stats, sweep, ctx);
+  stats.converged = stop_rule(sums, stats, sweep, ctx);
   return stats.converged;
 }
 
@@ -196,10 +205,7 @@ SolveStats iterate(Sweep& sweep, SolverContext& ctx) {
       continue;
     }
     inner = 0;
-    if (sweep_converged(
-            sums, stats.sweeps, s,
-            [&] { return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data()); }) &&
-        law_holds(stats, sweep, ctx)) {
+    if (stop_rule(sums, stats, sweep, ctx)) {
       stats.converged = true;
       break;
     }

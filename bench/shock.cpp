@@ -9,7 +9,7 @@
 //                        [--interval 8] [--regularisation 1e-6] [--damped-regularisation 1e-2]
 //                        [--solver-seed 0]
 //                        [--dt 5e-3] [--max-steps 200000] [--rolling-law load|neck] [--mu-r 0.1]
-//                        [--law-tolerance 0] [--state-law-tolerance 0]
+//                        [--law-tolerance 0]
 // (defaults: the scenario defaults, acceleration newton; the load rolling law of the LAMMPS peer)
 // Prints one line of key=value pairs.
 #include <sys/resource.h>
@@ -47,7 +47,6 @@ int main(int argc, char** argv) {
       args.real("--damped-regularisation", bs.solver.newton_damped_regularisation);
   bs.solver.seed = static_cast<std::uint64_t>(args.integer("--solver-seed", 0));
   bs.solver.law_tolerance = args.real("--law-tolerance", bs.solver.law_tolerance);
-  bs.solver.state_law_tolerance = args.real("--state-law-tolerance", bs.solver.state_law_tolerance);
   bs.time_step = args.real("--dt", bs.time_step);
   if (const char* r = args.find("--rest-rule")) {
     bs.rest_rule = std::string(r) == "strict" ? RestRule::strict : RestRule::settled;

@@ -371,11 +371,6 @@ std::vector<ScenarioKey> make_keys() {
       "solver.law_tolerance", "1", law_tolerance.help,
       [](Scenario& s) -> double& { return s.solver.law_tolerance; }, law_tolerance.lo,
       law_tolerance.hi));
-  const auto state_law = field_text(solver_fields, "state_law_tolerance");
-  k.push_back(real(
-      "solver.state_law_tolerance", "1", state_law.help,
-      [](Scenario& s) -> double& { return s.solver.state_law_tolerance; }, state_law.lo,
-      state_law.hi));
   k.push_back(boolean("solver.law_residual", field_text(solver_fields, "law_residual").help,
                       [](Scenario& s) -> bool& { return s.solver.law_residual; }));
   const auto strip_rows = field_text(solver_fields, "strip_rows");

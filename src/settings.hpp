@@ -79,10 +79,6 @@ struct SolverSettings {
   // A step that meets ε also needs its contact-law residual (M11b, mean over rows) at or below
   // this; tested after each sweep that meets ε (one extra pass each); 0: not tested [1].
   double law_tolerance = 0.0;
-  // A sweep that meets ε but in which a contact changed state also ends the step if the
-  // contact-law residual (M11b, mean over rows) is at or below this (one extra pass each such
-  // sweep); 0: a change of state always continues the sweeps [1].
-  double state_law_tolerance = 0.0;
   int max_sweeps = 2000;   // cap on sweeps per step; a step that hits it is counted [1]
   int min_sweeps = 1;      // sweeps done before the stopping rule is tested [1]
   bool warm_start = true;  // start from the previous step's impulses of persisting pairs

@@ -167,12 +167,6 @@ inline constexpr auto solver_fields = std::make_tuple(
         "relative to the mean force) at or below it; tested after each sweep that meets "
         "epsilon, one extra pass each (0: not tested)",
         0.0, 1.0, "solver.law_tolerance"},
-    SettingsField<SolverSettings, double>{
-        "state_law_tolerance", &SolverSettings::state_law_tolerance, "1",
-        "a sweep that meets epsilon but changed a contact's state ends the step too if the "
-        "contact-law residual (M11b, mean over rows) is at or below it (one extra pass each; 0: "
-        "a change of state always continues)",
-        0.0, 1.0, "solver.state_law_tolerance"},
     SettingsField<SolverSettings, int>{
         "max_sweeps", &SolverSettings::max_sweeps, "1",
         "cap on the sweeps of one step; a step that reaches it is counted", 1, 1e8,

@@ -23,34 +23,22 @@ void freeze_bounds(std::span<const SolverRow> packed, std::vector<FrozenBounds>&
 }
 
 // The one stopping rule after a sweep (docs/physics.md, M11 and after M11b): the change of
-// (M11) within ε and no contact changed state — or, with solver.state_law_tolerance set, a state
-// changed but the contact-law residual (M11b) is within that tolerance (tested every 8th
-// sweep) — and, with
-// solver.law_tolerance set, the law residual within it. The residual is computed (one pass) only
-// where a tolerance on it decides.
+// (M11) within ε and no contact changed state, and, with solver.law_tolerance set, the
+// contact-law residual (M11b) within it (one pass, only where the rest holds).
 template <class SweepT, class Context>
 bool stop_rule(const SweepSums& sums, SolveStats& stats, SweepT& sweep, Context& ctx) {
   const SolverSettings& s = ctx.settings;
-  if (stats.sweeps < s.min_sweeps) return false;
-  // A sweep that changed a state is tested against state_law_tolerance on every 8th sweep only:
-  // in a packing whose flags jitter it would otherwise add a residual pass to most sweeps.
-  if (sums.state_changed && (s.state_law_tolerance <= 0.0 || stats.sweeps % 8 != 0)) {
-    return false;
-  }
+  if (stats.sweeps < s.min_sweeps || sums.state_changed) return false;
   if (!change_within(sums, s, [&] {
         return roundoff_sum(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
       })) {
     return false;
   }
-  double tau = s.law_tolerance;
-  if (sums.state_changed) {
-    tau = tau > 0.0 ? std::min(tau, s.state_law_tolerance) : s.state_law_tolerance;
-  }
-  if (tau <= 0.0) return true;
+  if (s.law_tolerance <= 0.0) return true;
   const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
   stats.law_residual_max = r.max;
   stats.law_residual_mean = r.mean;
-  return r.mean <= tau;
+  return r.mean <= s.law_tolerance;
 }
 
 template <class SweepT, class Context>

@@ -53,7 +53,6 @@ struct StepStages {
     SolverSettings near_settings = w.settings_.solver;
     near_settings.law_residual = false;
     near_settings.law_tolerance = 0.0;  // the full solve after the rounds tests it
-    near_settings.state_law_tolerance = 0.0;
     const SolveStats stats = solve_rows(w, w.near_.rows, near_settings);
     w.contacts_.scatter_near(w.near_);
     return stats;

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "world.hpp"
@@ -331,55 +330,6 @@ TEST(ContactLawResidual, LawToleranceHoldsTheStepUntilTheResidualIsWithinIt) {
     EXPECT_LT(force_error[1], force_error[0]);
     EXPECT_LT(force_error[1], 0.05);
   }
-}
-
-// solver.state_law_tolerance only ever ends a step earlier, and only where a state changed:
-// with a tolerance no residual meets, a settling heap runs the same bits as without; with one
-// every residual meets, its steps whose flags jitter end sooner and no step needs more sweeps.
-TEST(ContactLawResidual, StateLawToleranceEndsOnlyStepsHeldByAChangeOfState) {
-  const auto run = [](double state_tau) {
-    WorldSettings ws;
-    ws.time_step = 1e-2;
-    ws.gravity = {0.0, -kG};
-    ws.particle_material = {.friction = 0.3, .rolling_friction = 0.1, .cohesion_force = 1.0};
-    ws.solver.tolerance = 1e-4;
-    ws.solver.max_sweeps = 5000;
-    ws.solver.acceleration = SolverAcceleration::newton;
-    ws.solver.state_law_tolerance = state_tau;
-    World w(ws);
-    w.add_wall({.point = {0, 0}, .normal = {0, 1}});
-    std::vector<BodyId> disks;
-    // A heap of 200 disks of two sizes dropped on the floor: it settles with contacts at their
-    // friction and rolling bounds.
-    for (int k = 0; k < 200; ++k) {
-      const double r = k % 3 == 0 ? 0.4 : 0.5;
-      const double x = 1.05 * (k % 20) + 0.3 * ((k / 20) % 2);
-      const double y = 1.0 + 1.02 * (k / 20);
-      disks.push_back(w.add_disk({.position = {x, y}, .radius = r}));
-    }
-    std::vector<int> sweeps;
-    for (int s = 0; s < 150; ++s) sweeps.push_back(w.step().sweeps);
-    std::vector<double> y;
-    for (const BodyId d : disks) y.push_back(w.position(d).y);
-    return std::make_pair(sweeps, y);
-  };
-  const auto plain = run(0.0);
-  const auto never = run(1e-300);
-  EXPECT_EQ(plain.first, never.first);
-  EXPECT_EQ(plain.second, never.second);
-  const auto always = run(1.0);
-  int total_plain = 0, total_always = 0;
-  for (std::size_t k = 0; k < plain.first.size(); ++k) {
-    total_plain += plain.first[k];
-    total_always += always.first[k];
-  }
-  EXPECT_LT(total_always, total_plain);
-  // Up to the first step the rule ended early, the runs are the same bits, and that step needed
-  // fewer sweeps.
-  std::size_t first = 0;
-  while (first < plain.first.size() && plain.first[first] == always.first[first]) ++first;
-  ASSERT_LT(first, plain.first.size());
-  EXPECT_LT(always.first[first], plain.first[first]);
 }
 
 // Same seed, same bits, for any thread count, with the accelerators too.

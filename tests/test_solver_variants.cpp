@@ -207,6 +207,25 @@ TEST(SolverVariants, NewtonCorrectionSolvesAFrictionlessColumnInOneStep) {
 // the error obeys e = W⁻¹ D r: ‖e‖_∞ ≤ ‖W⁻¹ D‖_∞ ‖r‖_∞, with ‖W⁻¹ D‖_∞ computed here from the
 // column's Delassus matrix. The change per sweep (SolveStats::residual) carries no such bound:
 // after a few sweeps it is far below the relative force error.
+// A column of n disks of radius kRadius standing on a floor at y = 0.
+struct Column {
+  BodyId floor;
+  std::vector<BodyId> disks;
+  // The normal force under disk k (from the floor or from disk k − 1).
+  double load(const World& w, int k) const {
+    const auto i = static_cast<std::size_t>(k);
+    return normal_force(w, k == 0 ? floor : disks[i - 1], disks[i]);
+  }
+};
+Column add_column(World& w, int n) {
+  Column c{w.add_wall({.point = {0, 0}, .normal = {0, 1}}), {}};
+  for (int k = 0; k < n; ++k) {
+    c.disks.push_back(
+        w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
+  }
+  return c;
+}
+
 TEST(ContactLawResidual, BoundsTheForceErrorOfAColumnAtEverySweepCount) {
   const int n = 20;
   const double dt = 1e-2;
@@ -255,18 +274,12 @@ TEST(ContactLawResidual, BoundsTheForceErrorOfAColumnAtEverySweepCount) {
     ws.solver.min_sweeps = ws.solver.max_sweeps = sweeps;
     ws.solver.order = SweepOrder::fixed;
     World w(ws);
-    const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
-    std::vector<BodyId> disks;
-    for (int k = 0; k < n; ++k) {
-      disks.push_back(
-          w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
-    }
+    const Column col = add_column(w, n);
     const StepStats st = w.step();
-    const double weight = w.mass(disks[0]) * kG;
+    const double weight = w.mass(col.disks[0]) * kG;
     double error = 0.0, total = 0.0;
     for (int k = 0; k < n; ++k) {
-      const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
-      const double rn = normal_force(w, below, disks[static_cast<std::size_t>(k)]);
+      const double rn = col.load(w, k);
       error = std::max(error, std::abs(rn - (n - k) * weight));
       total += std::abs(rn);
     }
@@ -307,19 +320,13 @@ TEST(ContactLawResidual, LawToleranceHoldsTheStepUntilTheResidualIsWithinIt) {
       ws.solver.acceleration = acc;
       ws.solver.law_tolerance = with_law ? tau : 0.0;
       World w(ws);
-      const BodyId floor = w.add_wall({.point = {0, 0}, .normal = {0, 1}});
-      std::vector<BodyId> disks;
-      for (int k = 0; k < n; ++k) {
-        disks.push_back(
-            w.add_disk({.position = {0.0, (2.0 * k + 1.0) * kRadius}, .radius = kRadius}));
-      }
+      const Column col = add_column(w, n);
       const StepStats st = w.step();
       ASSERT_TRUE(st.converged);
-      const double weight = w.mass(disks[0]) * kG;
+      const double weight = w.mass(col.disks[0]) * kG;
       double error = 0.0;
       for (int k = 0; k < n; ++k) {
-        const BodyId below = k == 0 ? floor : disks[static_cast<std::size_t>(k - 1)];
-        const double rn = normal_force(w, below, disks[static_cast<std::size_t>(k)]);
+        const double rn = col.load(w, k);
         error = std::max(error, std::abs(rn - (n - k) * weight) / ((n - k) * weight));
       }
       law_mean[with_law] = st.law_residual_mean;

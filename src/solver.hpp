@@ -6,7 +6,8 @@
 //   solver_anderson.cpp    Anderson acceleration of either sweep (SolverSettings::acceleration).
 // The sweep is repeated until the relative change of the impulses Σ|ΔR|/Σ|R| over one sweep is
 // below ε and no contact changed its state (open/stick/slide/roll) during that sweep, or until
-// the sweep cap. Torques enter the sums divided by the radius of body j, so all terms are forces.
+// the sweep cap; with solver.law_tolerance set, the contact-law residual (M11b) must also be
+// within it. Torques enter the sums divided by the radius of body j, so all terms are forces.
 #pragma once
 
 #include <cstdint>

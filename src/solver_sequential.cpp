@@ -76,8 +76,10 @@ class SequentialSweep final : public BasicSweep<PackedRow<Context>> {
       rows_[p] = pack_row(ctx.rows[source_[p]]);
       states_[p] = ctx.rows[source_[p]].state;
     }
-    order_.resize(m);
-    std::iota(order_.begin(), order_.end(), 0u);
+    if (s.order == SweepOrder::random_each_sweep) {
+      order_.resize(m);
+      std::iota(order_.begin(), order_.end(), 0u);
+    }
   }
 
   SweepSums sweep(bool sums, double negligible) override {

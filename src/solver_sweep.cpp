@@ -43,6 +43,8 @@ bool stop_rule(const SweepSums& sums, SolveStats& stats, SweepT& sweep, Context&
 
 template <class SweepT, class Context>
 void finish(SolveStats& stats, SweepT& sweep, Context& ctx) {
+  // A solve that stopped under law_tolerance has the residual of its last sweep already.
+  if (stats.converged && ctx.settings.law_tolerance > 0.0) return;
   if (ctx.settings.law_residual) {
     const LawResidual r = law_residual(sweep.rows(), ctx.velocity.data(), ctx.mass.data());
     stats.law_residual_max = r.max;
